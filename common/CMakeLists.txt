@@ -1,0 +1,10 @@
+# Algorithm libraries: plain C++, no DDS (tests/unit/test_layering checks it).
+foreach(lib params time vehicle guidance control drive estimation plot)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)
+    add_subdirectory(${lib})
+  endif()
+endforeach()
+# The one library that talks Fast DDS.
+if(TP_BUILD_DDS)
+  add_subdirectory(bus)
+endif()

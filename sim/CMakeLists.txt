@@ -1,0 +1,8 @@
+foreach(part model sil)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
+if(TP_BUILD_DDS)
+  add_subdirectory(plant_service)
+endif()

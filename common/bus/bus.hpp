@@ -1,0 +1,252 @@
+// tp::bus — the only code that uses Fast DDS directly (besides the generated types).
+//
+// A Bus is one DomainParticipant created from the XML profile file; it hands out typed Writers
+// and Readers whose QoS come from the profile's per-class data_writer/data_reader profiles.
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bus/types.hpp"
+#include "time/clock.hpp"
+
+namespace tp::bus {
+
+namespace dds = eprosima::fastdds::dds;
+
+struct BusError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct BusOptions {
+  int domain_id = 0;
+  std::string profile_file;  ///< DDS XML profile file; empty: the FASTRTPS_DEFAULT_PROFILES_FILE
+  std::string participant_profile = "trackpilot";
+  std::string vehicle_id = "tp1";
+  std::string name = "trackpilot";  ///< participant name shown by monitoring tools
+};
+
+/// Wakes a waiting service loop when data arrives or time moves.
+class Notifier {
+ public:
+  void notify() {
+    {
+      std::lock_guard<std::mutex> lk(m_);
+      ++gen_;
+    }
+    cv_.notify_all();
+  }
+  /// Wait until notified after `seen` (returns the new generation) or the timeout elapses.
+  std::uint64_t wait(std::uint64_t seen, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lk(m_);
+    cv_.wait_for(lk, timeout, [&] { return gen_ != seen; });
+    return gen_;
+  }
+  std::uint64_t generation() {
+    std::lock_guard<std::mutex> lk(m_);
+    return gen_;
+  }
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::uint64_t gen_ = 0;
+};
+
+class Bus;
+
+/// Counts matched peers and lets a caller wait for them (tests wait on this, never on sleeps).
+class MatchCounter {
+ public:
+  void set(int n) {
+    {
+      std::lock_guard<std::mutex> lk(m_);
+      n_ = n;
+    }
+    cv_.notify_all();
+  }
+  int get() const {
+    std::lock_guard<std::mutex> lk(m_);
+    return n_;
+  }
+  bool wait_at_least(int n, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lk(m_);
+    return cv_.wait_for(lk, timeout, [&] { return n_ >= n; });
+  }
+
+ private:
+  mutable std::mutex m_;
+  std::condition_variable cv_;
+  int n_ = 0;
+};
+
+template <class T>
+class Writer {
+ public:
+  /// Publish `msg`, filling vehicle_id, seq and stamp (unless stamp_ns >= 0 is given).
+  bool publish(T& msg, time::Nanos stamp_ns) {
+    msg.vehicle_id(vehicle_id_);
+    msg.hdr().seq(++seq_);
+    msg.hdr().stamp_ns(stamp_ns);
+    return writer_->write(&msg);
+  }
+  int matched() const { return matches_->get(); }
+  bool wait_matched(int n, std::chrono::milliseconds timeout) {
+    return matches_->wait_at_least(n, timeout);
+  }
+
+ private:
+  friend class Bus;
+  struct Listener : dds::DataWriterListener {
+    std::shared_ptr<MatchCounter> m;
+    void on_publication_matched(dds::DataWriter*,
+                                const dds::PublicationMatchedStatus& s) override {
+      m->set(s.current_count);
+    }
+  };
+  dds::DataWriter* writer_ = nullptr;
+  std::string vehicle_id_;
+  std::uint32_t seq_ = 0;
+  std::shared_ptr<MatchCounter> matches_ = std::make_shared<MatchCounter>();
+  std::unique_ptr<Listener> listener_;
+};
+
+/// A typed reader. Samples are taken by the owner's loop (take()), so node logic runs on one
+/// thread; the listener only counts, optionally calls a hook, and wakes the loop.
+template <class T>
+class Reader {
+ public:
+  /// All samples received since the last take(), oldest first.
+  std::vector<T> take() {
+    std::vector<T> out;
+    T sample;
+    dds::SampleInfo info;
+    while (reader_->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) out.push_back(sample);
+    }
+    if (!out.empty()) {
+      last_ = out.back();
+    }
+    return out;
+  }
+  /// The newest sample seen by take() so far, if any.
+  const std::optional<T>& last() const { return last_; }
+  int matched() const { return matches_->get(); }
+  bool wait_matched(int n, std::chrono::milliseconds timeout) {
+    return matches_->wait_at_least(n, timeout);
+  }
+  dds::DataReader* raw() { return reader_; }
+
+ private:
+  friend class Bus;
+  struct Listener : dds::DataReaderListener {
+    std::shared_ptr<MatchCounter> m;
+    Notifier* notifier = nullptr;
+    std::function<void(dds::DataReader*)> hook;
+    void on_data_available(dds::DataReader* r) override {
+      if (hook) hook(r);
+      if (notifier) notifier->notify();
+    }
+    void on_subscription_matched(dds::DataReader*,
+                                 const dds::SubscriptionMatchedStatus& s) override {
+      m->set(s.current_count);
+    }
+  };
+  dds::DataReader* reader_ = nullptr;
+  std::optional<T> last_;
+  std::shared_ptr<MatchCounter> matches_ = std::make_shared<MatchCounter>();
+  std::unique_ptr<Listener> listener_;
+};
+
+class Bus {
+ public:
+  explicit Bus(const BusOptions& options);
+  ~Bus();
+  Bus(const Bus&) = delete;
+  Bus& operator=(const Bus&) = delete;
+
+  const std::string& vehicle_id() const { return options_.vehicle_id; }
+  int domain_id() const { return options_.domain_id; }
+  Notifier& notifier() { return notifier_; }
+
+  template <class T>
+  std::unique_ptr<Writer<T>> writer(const std::string& topic_name, const std::string& qos_class) {
+    auto w = std::make_unique<Writer<T>>();
+    w->vehicle_id_ = options_.vehicle_id;
+    w->listener_ = std::make_unique<typename Writer<T>::Listener>();
+    w->listener_->m = w->matches_;
+    dds::Topic* t = topic<T>(topic_name);
+    w->writer_ = publisher_->create_datawriter_with_profile(
+        t, qos_class + std::string(".writer"), w->listener_.get(),
+        dds::StatusMask::publication_matched());
+    if (!w->writer_) throw BusError("cannot create writer for " + topic_name + " (profile " +
+                                    qos_class + ".writer)");
+    return w;
+  }
+
+  /// `wake` (default true): arriving samples wake the service loop through notifier().
+  template <class T>
+  std::unique_ptr<Reader<T>> reader(const std::string& topic_name, const std::string& qos_class,
+                                    bool wake = true,
+                                    std::function<void(dds::DataReader*)> hook = {}) {
+    auto r = std::make_unique<Reader<T>>();
+    r->listener_ = std::make_unique<typename Reader<T>::Listener>();
+    r->listener_->m = r->matches_;
+    r->listener_->notifier = wake ? &notifier_ : nullptr;
+    r->listener_->hook = std::move(hook);
+    dds::Topic* t = topic<T>(topic_name);
+    r->reader_ = subscriber_->create_datareader_with_profile(
+        t, qos_class + std::string(".reader"), r->listener_.get(),
+        dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
+    if (!r->reader_) throw BusError("cannot create reader for " + topic_name + " (profile " +
+                                    qos_class + ".reader)");
+    return r;
+  }
+
+ private:
+  template <class T>
+  dds::Topic* topic(const std::string& name) {
+    std::lock_guard<std::mutex> lk(m_);
+    auto it = topics_.find(name);
+    if (it != topics_.end()) return it->second;
+    dds::TypeSupport ts(new typename TypeSupportOf<T>::type());
+    const std::string type_name = ts.get_type_name();
+    if (participant_->find_type(type_name).empty() &&
+        ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      throw BusError("cannot register type " + type_name);
+    }
+    dds::Topic* t = participant_->create_topic(name, type_name, dds::TOPIC_QOS_DEFAULT);
+    if (!t) throw BusError("cannot create topic " + name);
+    topics_[name] = t;
+    return t;
+  }
+
+  BusOptions options_;
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, dds::Topic*> topics_;
+  std::mutex m_;
+  Notifier notifier_;
+};
+
+}  // namespace tp::bus

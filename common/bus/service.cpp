@@ -1,0 +1,144 @@
+#include "bus/service.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <iostream>
+#include <limits>
+
+#include "bus/bus_clock.hpp"
+#include "bus/topics.hpp"
+
+namespace tp::bus {
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+
+// Sections of the shared per-host config file. A service reads its own sections and skips the
+// other known ones; a key in no known section is an error everywhere.
+const std::vector<std::string> kKnownSections = {
+    "vehicle.", "soil.", "motor.", "hose.", "sensors.", "plant.", "guidance.", "control.",
+    "fusion.", "motor_io.", "station.", "drive.", "slip_curve."};
+
+std::vector<std::string> sections_not_declared(const tp::params::Registry& r) {
+  std::vector<std::string> out;
+  for (const auto& s : kKnownSections) {
+    bool declared = false;
+    for (const auto& n : r.names()) {
+      if (n.rfind(s, 0) == 0) declared = true;
+    }
+    if (!declared) out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace
+
+int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Registry& params,
+                const std::function<void(ServiceContext&)>& body) {
+  CLI::App app{spec.description, spec.name};
+  BusOptions bus_opt;
+  bus_opt.name = spec.name;
+  std::string config_file, clock_kind = "bus";
+  std::vector<std::string> sets;
+  bool print_params = false;
+  app.add_option("--domain", bus_opt.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--profile", bus_opt.profile_file, "Fast DDS XML profile file")
+      ->check(CLI::ExistingFile);
+  app.add_option("--participant-profile", bus_opt.participant_profile,
+                 "participant profile name in the XML file");
+  app.add_option("--vehicle-id", bus_opt.vehicle_id, "vehicle id (the topic instance key)");
+  app.add_option("--config", config_file, "parameter file (YAML)")->check(CLI::ExistingFile);
+  app.add_option("--set", sets, "override a parameter: name=value (repeatable)");
+  app.add_option("--clock", clock_kind, "time source: bus (simulation clock) or system")
+      ->check(CLI::IsMember({"bus", "system"}));
+  app.add_flag("--print-params", print_params, "print the parameter table and exit");
+  if (spec.add_options) spec.add_options(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (bus_opt.vehicle_id.empty() || bus_opt.vehicle_id.size() > 31) {
+    std::cerr << spec.name << ": --vehicle-id must be 1-31 characters\n";
+    return 2;
+  }
+  try {
+    if (!config_file.empty()) params.load_yaml_file(config_file, sections_not_declared(params));
+    for (const auto& s : sets) params.set_assignment(s);
+    if (spec.validate) spec.validate();
+  } catch (const tp::params::ParamError& e) {
+    std::cerr << spec.name << ": bad parameter: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << spec.name << ": bad configuration: " << e.what() << "\n";
+    return 2;
+  }
+  if (print_params) {
+    std::cout << params.table();
+    return 0;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    Bus bus(bus_opt);
+    auto clock = make_clock(bus, clock_kind);
+    ServiceContext ctx{spec.name, bus, *clock, g_stop};
+    std::cerr << spec.name << ": running on domain " << bus_opt.domain_id << " as vehicle '"
+              << bus_opt.vehicle_id << "' (clock: " << clock_kind << ")\n";
+    body(ctx);
+    std::cerr << spec.name << ": stopped\n";
+  } catch (const std::exception& e) {
+    std::cerr << spec.name << ": error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+HealthReporter::HealthReporter(Bus& bus, std::string service)
+    : writer_(bus.writer<msg::Health>(topic::kHealth, qos::kDiagnostics)),
+      service_(std::move(service)) {}
+
+void HealthReporter::set(std::uint8_t state, const std::string& error) {
+  if (state != state_ || error != error_) changed_ = true;
+  state_ = state;
+  error_ = error.substr(0, 255);
+}
+
+void HealthReporter::step(time::Nanos now) {
+  ++steps_;
+  if (changed_ || now >= next_) publish_now(now);
+}
+
+void HealthReporter::publish_now(time::Nanos now) {
+  msg::Health h;
+  h.service(service_);
+  h.state(state_);
+  h.last_error(error_);
+  h.steps(steps_);
+  writer_->publish(h, now);
+  changed_ = false;
+  next_ = now + 1'000'000'000;
+}
+
+void run_periodic(time::Clock& clock, time::Nanos period, const std::atomic<bool>& stop,
+                  const std::function<void(time::Nanos)>& step) {
+  // Before the first bus clock sample now() is negative: wait for time to start.
+  if (!clock.wait_until(0, stop)) return;
+  time::Nanos next = clock.now();
+  while (!stop.load()) {
+    if (!clock.wait_until(next, stop)) return;
+    const time::Nanos now = clock.now();
+    step(now);
+    next += period;
+    if (now - next > period) next = now + period;
+  }
+}
+
+double age_s(time::Nanos now, time::Nanos then) {
+  if (then < 0) return std::numeric_limits<double>::infinity();
+  return time::to_seconds(now - then);
+}
+
+}  // namespace tp::bus

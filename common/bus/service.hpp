@@ -1,0 +1,74 @@
+// What every service's main() shares: options, parameters, the bus, the clock, signals, health.
+//
+// A service main() is: declare its parameters, then run_service(...) with a body that builds
+// the node and runs it. Bad options or parameters end the process with exit code 2 and the
+// reason; a runtime failure with exit code 1.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bus/bus.hpp"
+#include "params/params.hpp"
+#include "time/clock.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace tp::bus {
+
+struct ServiceContext {
+  std::string service;            ///< e.g. "guidance"
+  Bus& bus;
+  time::Clock& clock;
+  const std::atomic<bool>& stop;  ///< set by SIGINT/SIGTERM
+};
+
+struct ServiceSpec {
+  std::string name;         ///< service name, also its Health key and the participant name
+  std::string description;  ///< one line for --help
+  /// Cross-parameter checks after the file and --set are applied; throw tp::params::ParamError.
+  std::function<void()> validate;
+  /// Extra command-line options of this service (may be empty).
+  std::function<void(CLI::App&)> add_options;
+};
+
+/// Parse options, load parameters, create the bus and clock, install signal handlers and run
+/// `body`. Returns the process exit code.
+int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Registry& params,
+                const std::function<void(ServiceContext&)>& body);
+
+/// Publishes this service's Health at 1 Hz of bus time, and at once on a change of state.
+class HealthReporter {
+ public:
+  HealthReporter(Bus& bus, std::string service);
+  /// state: one of tp::msg::HEALTH_*; `error` empty when none.
+  void set(std::uint8_t state, const std::string& error = "");
+  /// Call once per loop step with the bus time.
+  void step(time::Nanos now);
+  void publish_now(time::Nanos now);
+
+ private:
+  std::unique_ptr<Writer<msg::Health>> writer_;
+  std::string service_;
+  std::uint8_t state_ = 0;
+  std::string error_;
+  bool changed_ = true;
+  time::Nanos next_ = 0;
+  std::uint64_t steps_ = 0;
+};
+
+/// Calls `step(now)` every `period` of clock time until stop; returns when stopped.
+/// If the clock jumps ahead by more than a period (a stalled process, a paused simulation) the
+/// schedule restarts from now instead of running a burst of catch-up steps.
+void run_periodic(time::Clock& clock, time::Nanos period, const std::atomic<bool>& stop,
+                  const std::function<void(time::Nanos)>& step);
+
+/// Seconds between two bus stamps, or +infinity when `then` is negative ("never").
+double age_s(time::Nanos now, time::Nanos then);
+
+}  // namespace tp::bus

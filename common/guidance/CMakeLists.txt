@@ -1,0 +1,3 @@
+add_library(tp_guidance mission.cpp mission_yaml.cpp path.cpp los.cpp executor.cpp)
+target_include_directories(tp_guidance PUBLIC ${PROJECT_SOURCE_DIR}/common)
+target_link_libraries(tp_guidance PUBLIC tp_params PRIVATE yaml-cpp)

@@ -1,0 +1,172 @@
+// The mission YAML reader and writer (format in mission.hpp).
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "guidance/mission.hpp"
+
+namespace tp::guidance {
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& why) const {
+    const auto mark = at.Mark();
+    std::string where = source_;
+    if (mark.line >= 0) where += ":" + std::to_string(mark.line + 1);
+    throw MissionError(where + ": " + why);
+  }
+
+  /// Rejects keys not in `allowed` and repeated keys (yaml-cpp silently keeps one of them).
+  void check_keys(const YAML::Node& map, const std::string& what,
+                  const std::set<std::string>& allowed) const {
+    if (!map.IsMap()) fail(map, what + " must be a mapping");
+    std::set<std::string> seen;
+    for (const auto& kv : map) {
+      const auto key = kv.first.as<std::string>();
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(kv.first, "unknown key '" + key + "' in " + what + " (allowed: " + list + ")");
+      }
+      if (!seen.insert(key).second) fail(kv.first, "key '" + key + "' repeated in " + what);
+    }
+  }
+
+  double number(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) fail(n, what + " must be a number");
+    try {
+      return n.as<double>();  // ".nan" and ".inf" parse; validate_mission rejects them
+    } catch (const YAML::Exception&) {
+      fail(n, what + ": '" + n.Scalar() + "' is not a number");
+    }
+  }
+
+  std::string text(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) fail(n, what + " must be a string");
+    return n.Scalar();
+  }
+
+  Mission mission(const YAML::Node& root) const {
+    check_keys(root, "the mission",
+               {"id", "description", "law", "los_k", "vehicle_length_m", "accept_radius_m",
+                "link_loss", "start", "waypoints"});
+    for (const char* key : {"id", "los_k", "vehicle_length_m", "waypoints"}) {
+      if (!root[key]) fail(root, std::string("missing required key '") + key + "'");
+    }
+    Mission m;
+    m.id = text(root["id"], "id");
+    if (root["description"]) m.description = text(root["description"], "description");
+    if (root["law"]) {
+      try {
+        m.law = parse_law(text(root["law"], "law"));
+      } catch (const MissionError& e) {
+        fail(root["law"], e.what());
+      }
+    }
+    m.los_k = number(root["los_k"], "los_k");
+    m.vehicle_length_m = number(root["vehicle_length_m"], "vehicle_length_m");
+    if (root["accept_radius_m"]) {
+      m.accept_radius_m = number(root["accept_radius_m"], "accept_radius_m");
+    }
+    if (const auto ll = root["link_loss"]) {
+      check_keys(ll, "link_loss", {"policy", "timeout_s"});
+      if (ll["policy"]) {
+        const auto p = text(ll["policy"], "link_loss.policy");
+        if (p == "stop") {
+          m.link_loss = LinkLossPolicy::Stop;
+        } else if (p == "continue") {
+          m.link_loss = LinkLossPolicy::Continue;
+        } else {
+          fail(ll["policy"], "link_loss.policy '" + p + "' is not stop or continue");
+        }
+      }
+      if (ll["timeout_s"]) m.link_loss_timeout_s = number(ll["timeout_s"], "link_loss.timeout_s");
+    }
+    if (const auto st = root["start"]) {
+      check_keys(st, "start", {"x_m", "y_m", "yaw_rad"});
+      for (const char* key : {"x_m", "y_m", "yaw_rad"}) {
+        if (!st[key]) fail(st, std::string("start: missing '") + key + "'");
+      }
+      m.start = Pose2{number(st["x_m"], "start.x_m"), number(st["y_m"], "start.y_m"),
+                      number(st["yaw_rad"], "start.yaw_rad")};
+    }
+    const auto wps = root["waypoints"];
+    if (!wps.IsSequence()) fail(wps, "waypoints must be a list of [x_m, y_m, speed_m_s]");
+    for (std::size_t i = 0; i < wps.size(); ++i) {
+      const auto w = wps[i];
+      const std::string what = "waypoint " + std::to_string(i);
+      if (!w.IsSequence() || w.size() != 3) fail(w, what + ": expected [x_m, y_m, speed_m_s]");
+      m.waypoints.push_back({number(w[0], what + " x_m"), number(w[1], what + " y_m"),
+                             number(w[2], what + " speed_m_s")});
+    }
+    try {
+      validate_mission(m);
+    } catch (const MissionError& e) {
+      throw MissionError(source_ + ": " + e.what());
+    }
+    return m;
+  }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace
+
+Mission parse_mission_yaml(const std::string& text, const std::string& source_name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw MissionError(source_name + ": not valid YAML: " + e.what());
+  }
+  if (!root.IsMap()) throw MissionError(source_name + ": a mission must be a YAML mapping");
+  try {
+    return Reader(source_name).mission(root);
+  } catch (const YAML::Exception& e) {  // e.g. a key that is not a scalar
+    throw MissionError(source_name + ": " + e.what());
+  }
+}
+
+Mission load_mission_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw MissionError(path + ": cannot open the mission file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return parse_mission_yaml(s.str(), path);
+}
+
+std::string to_yaml(const Mission& m) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);  // exact round trip of every double
+  e << YAML::BeginMap;
+  e << YAML::Key << "id" << YAML::Value << m.id;
+  if (!m.description.empty()) e << YAML::Key << "description" << YAML::Value << m.description;
+  e << YAML::Key << "law" << YAML::Value << to_string(m.law);
+  e << YAML::Key << "los_k" << YAML::Value << m.los_k;
+  e << YAML::Key << "vehicle_length_m" << YAML::Value << m.vehicle_length_m;
+  e << YAML::Key << "accept_radius_m" << YAML::Value << m.accept_radius_m;
+  e << YAML::Key << "link_loss" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "policy" << YAML::Value
+    << (m.link_loss == LinkLossPolicy::Stop ? "stop" : "continue");
+  e << YAML::Key << "timeout_s" << YAML::Value << m.link_loss_timeout_s << YAML::EndMap;
+  if (m.start) {
+    e << YAML::Key << "start" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    e << YAML::Key << "x_m" << YAML::Value << m.start->x_m;
+    e << YAML::Key << "y_m" << YAML::Value << m.start->y_m;
+    e << YAML::Key << "yaw_rad" << YAML::Value << m.start->yaw_rad << YAML::EndMap;
+  }
+  e << YAML::Key << "waypoints" << YAML::Value << YAML::BeginSeq;
+  for (const auto& w : m.waypoints) {
+    e << YAML::Flow << YAML::BeginSeq << w.x_m << w.y_m << w.speed_m_s << YAML::EndSeq;
+  }
+  e << YAML::EndSeq << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace tp::guidance

@@ -1,0 +1,124 @@
+#include "guidance/path.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace tp::guidance {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void require_finite(double a, double b, const char* what) {
+  if (!std::isfinite(a) || !std::isfinite(b)) {
+    throw std::invalid_argument(std::string("path: non-finite ") + what);
+  }
+}
+
+}  // namespace
+
+double wrap_angle_rad(double a_rad) {
+  if (!std::isfinite(a_rad)) throw std::invalid_argument("wrap_angle_rad: non-finite angle");
+  double a = std::remainder(a_rad, 2 * kPi);  // [-pi, pi]
+  if (a <= -kPi) a += 2 * kPi;
+  return a;
+}
+
+Path::Path(std::vector<Waypoint> waypoints) : wp_(std::move(waypoints)) {
+  if (wp_.size() < 2) throw MissionError("path: needs at least two way points");
+  cum_.push_back(0.0);
+  for (std::size_t i = 0; i < wp_.size(); ++i) {
+    if (!std::isfinite(wp_[i].x_m) || !std::isfinite(wp_[i].y_m) ||
+        !std::isfinite(wp_[i].speed_m_s)) {
+      throw MissionError("path: waypoint " + std::to_string(i) + ": not finite");
+    }
+    if (i == 0) continue;
+    const double dx = wp_[i].x_m - wp_[i - 1].x_m;
+    const double dy = wp_[i].y_m - wp_[i - 1].y_m;
+    const double d = std::hypot(dx, dy);
+    if (!(d >= 1e-6)) {
+      throw MissionError("path: waypoint " + std::to_string(i) + ": zero-length segment");
+    }
+    len_.push_back(d);
+    cum_.push_back(cum_.back() + d);
+    heading_.push_back(std::atan2(dy, dx));
+  }
+}
+
+SegmentProjection Path::project(std::size_t n, double x_m, double y_m) const {
+  require_finite(x_m, y_m, "point");
+  const Waypoint& a = wp_.at(n);
+  const Waypoint& b = wp_.at(n + 1);
+  const double dx = b.x_m - a.x_m;
+  const double dy = b.y_m - a.y_m;
+  const double d2 = len_[n] * len_[n];
+  SegmentProjection p;
+  p.segment = n;
+  p.u = ((x_m - a.x_m) * dx + (y_m - a.y_m) * dy) / d2;  // Eq. 7
+  p.u_clamped = std::clamp(p.u, 0.0, 1.0);
+  p.on_line = {a.x_m + p.u * dx, a.y_m + p.u * dy};  // Eq. 8-9
+  p.on_segment = {a.x_m + p.u_clamped * dx, a.y_m + p.u_clamped * dy};
+  p.speed_m_s = a.speed_m_s + p.u_clamped * (b.speed_m_s - a.speed_m_s);  // Eq. 10
+  // z of (direction x (point - a)) / |direction|: positive when the point is to the left.
+  p.cross_track_m = (dx * (y_m - a.y_m) - dy * (x_m - a.x_m)) / len_[n];
+  return p;
+}
+
+double Path::along_track_m(const SegmentProjection& p) const {
+  const std::size_t n = p.segment;
+  const double lo = n == 0 ? -std::numeric_limits<double>::infinity() : 0.0;
+  const double hi = n + 1 == segment_count() ? std::numeric_limits<double>::infinity() : 1.0;
+  return cum_.at(n) + std::clamp(p.u, lo, hi) * len_.at(n);
+}
+
+std::size_t Path::segment_at(double s_m) const {
+  if (!std::isfinite(s_m)) throw std::invalid_argument("path: non-finite along-track distance");
+  // First way point strictly beyond s; the segment starts one before it.
+  const auto it = std::upper_bound(cum_.begin(), cum_.end(), s_m);
+  const auto i = static_cast<std::size_t>(std::distance(cum_.begin(), it));
+  return std::clamp<std::size_t>(i == 0 ? 0 : i - 1, 0, segment_count() - 1);
+}
+
+Point2 Path::point_at(double s_m) const {
+  const std::size_t n = segment_at(s_m);
+  const double t = (s_m - cum_[n]) / len_[n];  // may be < 0 or > 1 only on the end segments
+  const Waypoint& a = wp_[n];
+  const Waypoint& b = wp_[n + 1];
+  return {a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m)};
+}
+
+double Path::tangent_heading_rad(double s_m, double blend_m) const {
+  if (!std::isfinite(blend_m) || blend_m < 0) {
+    throw std::invalid_argument("path: blend_m must be finite and >= 0");
+  }
+  const std::size_t n = segment_at(s_m);
+  // The corner nearer to s: way point n (between segments n-1 and n) or n+1 (n and n+1).
+  const bool near_start = s_m - cum_[n] < cum_[n + 1] - s_m;
+  const std::size_t i = near_start ? n : n + 1;
+  if (i == 0 || i + 1 >= wp_.size()) return heading_[n];  // end points have no corner
+  const double h = std::min({blend_m / 2, len_[i - 1] / 2, len_[i] / 2});
+  const double ds = s_m - cum_[i];
+  if (h <= 0 || std::abs(ds) >= h) return heading_[n];
+  const double turn = wrap_angle_rad(heading_[i] - heading_[i - 1]);
+  return wrap_angle_rad(heading_[i - 1] + turn * (ds + h) / (2 * h));
+}
+
+PolylineDistance Path::distance_to_path(double x_m, double y_m) const {
+  require_finite(x_m, y_m, "point");
+  PolylineDistance best;
+  best.distance_m = std::numeric_limits<double>::infinity();
+  for (std::size_t n = 0; n < segment_count(); ++n) {
+    const SegmentProjection p = project(n, x_m, y_m);
+    const double d = std::hypot(x_m - p.on_segment.x_m, y_m - p.on_segment.y_m);
+    if (d < best.distance_m) {
+      best.distance_m = d;
+      best.segment = n;
+      best.along_track_m = cum_[n] + p.u_clamped * len_[n];
+      best.nearest = p.on_segment;
+    }
+  }
+  return best;
+}
+
+}  // namespace tp::guidance

@@ -1,0 +1,9 @@
+tp_add_gtest(NAME test_estimation_model LABEL unit
+  SOURCES test_ekf_params.cpp test_track_model.cpp
+  LIBS tp_estimation)
+tp_add_gtest(NAME test_estimation_ekf LABEL unit
+  SOURCES test_track_ekf.cpp
+  LIBS tp_estimation)
+tp_add_gtest(NAME test_estimation_sim LABEL unit
+  SOURCES test_track_ekf_sim.cpp
+  LIBS tp_estimation)

@@ -4,7 +4,7 @@
 # launcher exits non-zero naming it.
 #
 #   deploy/launch.sh <set> [--domain N] [--config FILE] [--profile FILE] [--vehicle-id ID]
-#                          [--logs DIR] [--rtf FACTOR]
+#                          [--logs DIR] [--rtf FACTOR] [--start-from MISSION]
 #
 # Set files: one service a line, "name: command args..." with ${BIN}, ${DEPLOY}, ${DOMAIN},
 # ${CONFIG}, ${PROFILE}, ${VEHICLE}, ${RTF} substituted; '#' starts a comment.
@@ -25,6 +25,7 @@ while [ $# -gt 0 ]; do
     --vehicle-id) VEHICLE="$2"; shift 2 ;;
     --logs) LOGS="$2"; shift 2 ;;
     --rtf) RTF="$2"; shift 2 ;;
+    --start-from) PLANT_ARGS="--start-from $2"; shift 2 ;;
     *) echo "launch.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -56,7 +57,7 @@ while IFS= read -r line || [ -n "$line" ]; do
   cmd="${line#*:}"
   cmd="${cmd//\$\{BIN\}/$BIN}"; cmd="${cmd//\$\{DEPLOY\}/$DEPLOY}"; cmd="${cmd//\$\{DOMAIN\}/$DOMAIN}"
   cmd="${cmd//\$\{CONFIG\}/$CONFIG}"; cmd="${cmd//\$\{PROFILE\}/$PROFILE}"
-  cmd="${cmd//\$\{VEHICLE\}/$VEHICLE}"; cmd="${cmd//\$\{RTF\}/$RTF}"
+  cmd="${cmd//\$\{VEHICLE\}/$VEHICLE}"; cmd="${cmd//\$\{RTF\}/$RTF}"; cmd="${cmd//\$\{PLANT_ARGS\}/${PLANT_ARGS:-}}"
   # shellcheck disable=SC2086
   eval "exec_cmd=($cmd)"
   "${exec_cmd[@]}" >"$LOGS/$name.log" 2>&1 &

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 
@@ -13,6 +14,7 @@ namespace tp::bus {
 namespace {
 
 std::atomic<bool> g_stop{false};
+std::string g_config_dir = ".";
 void on_signal(int) { g_stop.store(true); }
 
 // Sections of the shared per-host config file. A service reads its own sections and skips the
@@ -40,7 +42,8 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
   CLI::App app{spec.description, spec.name};
   BusOptions bus_opt;
   bus_opt.name = spec.name;
-  std::string config_file, clock_kind = "bus";
+  std::vector<std::string> config_files;
+  std::string clock_kind = "bus";
   std::vector<std::string> sets;
   bool print_params = false;
   app.add_option("--domain", bus_opt.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
@@ -49,7 +52,8 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
   app.add_option("--participant-profile", bus_opt.participant_profile,
                  "participant profile name in the XML file");
   app.add_option("--vehicle-id", bus_opt.vehicle_id, "vehicle id (the topic instance key)");
-  app.add_option("--config", config_file, "parameter file (YAML)")->check(CLI::ExistingFile);
+  app.add_option("--config", config_files, "parameter file (YAML); repeat to layer files, later wins")
+      ->check(CLI::ExistingFile);
   app.add_option("--set", sets, "override a parameter: name=value (repeatable)");
   app.add_option("--clock", clock_kind, "time source: bus (simulation clock) or system")
       ->check(CLI::IsMember({"bus", "system"}));
@@ -64,8 +68,12 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
     std::cerr << spec.name << ": --vehicle-id must be 1-31 characters\n";
     return 2;
   }
+  if (!config_files.empty()) {
+    g_config_dir = std::filesystem::path(config_files.back()).parent_path().string();
+    if (g_config_dir.empty()) g_config_dir = ".";
+  }
   try {
-    if (!config_file.empty()) params.load_yaml_file(config_file, sections_not_declared(params));
+    for (const auto& f : config_files) params.load_yaml_file(f, sections_not_declared(params));
     for (const auto& s : sets) params.set_assignment(s);
     if (spec.validate) spec.validate();
   } catch (const tp::params::ParamError& e) {
@@ -134,6 +142,11 @@ void run_periodic(time::Clock& clock, time::Nanos period, const std::atomic<bool
     next += period;
     if (now - next > period) next = now + period;
   }
+}
+
+std::string resolve_config_path(const std::string& path) {
+  if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(g_config_dir) / path).string();
 }
 
 double age_s(time::Nanos now, time::Nanos then) {

@@ -68,6 +68,10 @@ class HealthReporter {
 void run_periodic(time::Clock& clock, time::Nanos period, const std::atomic<bool>& stop,
                   const std::function<void(time::Nanos)>& step);
 
+/// A path from a parameter file: absolute paths as they are; relative ones against the folder of
+/// the --config file (or the working directory without one).
+std::string resolve_config_path(const std::string& path);
+
 /// Seconds between two bus stamps, or +infinity when `then` is negative ("never").
 double age_s(time::Nanos now, time::Nanos then);
 

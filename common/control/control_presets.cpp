@@ -13,8 +13,9 @@ const std::vector<ControlPreset>& all_presets() {
     sim.gains = {20.0, 3.0, 0.1, 0.05, 0.02};  // k_vP, k_vI, k_psiD, k_psiP, k_psi
     sim.model_inertia_kg_m2 = 5988.0;
     sim.los_k = 1.5;
-    sim.doc = "Hong et al. Table 2 (TRACSIM simulations); I = 5988 kg m^2 from Table 1; "
-              "Table 2's 'k_v 0.02' is the k_psi of Eq. 24-25";
+    sim.doc =
+        "Hong et al. Table 2 (TRACSIM simulations); I = 5988 kg m^2 from Table 1; "
+        "Table 2's 'k_v 0.02' is the k_psi of Eq. 24-25";
     v.push_back(sim);
 
     ControlPreset exp;
@@ -22,8 +23,9 @@ const std::vector<ControlPreset>& all_presets() {
     exp.gains = {60.0, 0.2, 0.1, 0.5, 0.1};  // k_sigma1, k_sigma2, k_delta1, k_delta2, k_psi
     exp.model_inertia_kg_m2 = 5988.0;
     exp.los_k = 1.0;
-    exp.doc = "Hong et al. Table 3 (scale-vehicle experiments); I = 5988 kg m^2 assumed "
-              "(Table 1; Table 3 does not say)";
+    exp.doc =
+        "Hong et al. Table 3 (scale-vehicle experiments); I = 5988 kg m^2 assumed "
+        "(Table 1; Table 3 does not say)";
     v.push_back(exp);
 
     ControlPreset tp;
@@ -31,8 +33,9 @@ const std::vector<ControlPreset>& all_presets() {
     tp.gains = ControlGains{};  // the struct defaults are this preset
     tp.model_inertia_kg_m2 = 19.1;
     tp.los_k = 1.0;
-    tp.doc = "trackpilot starting point for the physical I = 19.1 kg m^2: heading error decays "
-             "at ~0.9 1/s at 0.1 m/s on the linearised slip-curve model (control_presets.hpp)";
+    tp.doc =
+        "trackpilot starting point for the physical I = 19.1 kg m^2: heading error decays "
+        "at ~0.9 1/s at 0.1 m/s on the linearised slip-curve model (control_presets.hpp)";
     v.push_back(tp);
     return v;
   }();
@@ -53,8 +56,7 @@ const ControlPreset& find_preset(const std::string& name) {
   }
   std::string known;
   for (const auto& p : all_presets()) known += (known.empty() ? "" : ", ") + p.name;
-  throw tp::params::ParamError("control preset '" + name + "' is unknown; known presets: " +
-                               known);
+  throw tp::params::ParamError("control preset '" + name + "' is unknown; known presets: " + known);
 }
 
 const ControlPreset& apply_preset(const std::string& name, ControllerParams& params) {

@@ -134,8 +134,8 @@ std::string SlipCurve::check_points(const std::vector<SlipForcePoint>& points) {
     }
     if (!(points[i].total_net_force_n > points[i - 1].total_net_force_n)) {
       return "slip curve force is not strictly increasing at point " + std::to_string(i) + " (" +
-             num(points[i - 1].total_net_force_n) + " N then " +
-             num(points[i].total_net_force_n) + " N); the inverse would not be a function";
+             num(points[i - 1].total_net_force_n) + " N then " + num(points[i].total_net_force_n) +
+             " N); the inverse would not be a function";
     }
   }
   return "";
@@ -174,9 +174,8 @@ double SlipCurve::total_net_force_n(double slip) const {
   if (!std::isfinite(slip)) throw std::invalid_argument("SlipCurve: slip is not finite");
   if (slip <= points_.front().slip) return points_.front().total_net_force_n;
   if (slip >= points_.back().slip) return points_.back().total_net_force_n;
-  const auto hi = std::upper_bound(
-      points_.begin(), points_.end(), slip,
-      [](double s, const SlipForcePoint& p) { return s < p.slip; });
+  const auto hi = std::upper_bound(points_.begin(), points_.end(), slip,
+                                   [](double s, const SlipForcePoint& p) { return s < p.slip; });
   const auto lo = hi - 1;
   const double t = (slip - lo->slip) / (hi->slip - lo->slip);
   return lo->total_net_force_n + t * (hi->total_net_force_n - lo->total_net_force_n);
@@ -187,11 +186,12 @@ SlipLookup SlipCurve::slip_for_total_force(double force_n) const {
   if (force_n < points_.front().total_net_force_n) return {points_.front().slip, true};
   if (force_n > points_.back().total_net_force_n) return {points_.back().slip, true};
   if (force_n == points_.back().total_net_force_n) return {points_.back().slip, false};
-  const auto hi = std::upper_bound(
-      points_.begin(), points_.end(), force_n,
-      [](double f, const SlipForcePoint& p) { return f < p.total_net_force_n; });
+  const auto hi =
+      std::upper_bound(points_.begin(), points_.end(), force_n,
+                       [](double f, const SlipForcePoint& p) { return f < p.total_net_force_n; });
   const auto lo = hi - 1;
-  const double t = (force_n - lo->total_net_force_n) / (hi->total_net_force_n - lo->total_net_force_n);
+  const double t =
+      (force_n - lo->total_net_force_n) / (hi->total_net_force_n - lo->total_net_force_n);
   return {lo->slip + t * (hi->slip - lo->slip), false};
 }
 

@@ -9,18 +9,32 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-bool finite_inputs(const ControlInputs& in, std::string* which) {
-  const std::pair<const char*, double> fields[] = {
-      {"v_d_m_s", in.v_d_m_s}, {"psi_d_rad", in.psi_d_rad},
-      {"psi_rate_d_rad_s", in.psi_rate_d_rad_s}, {"v_m_s", in.v_m_s},
-      {"psi_rad", in.psi_rad}, {"yaw_rate_rad_s", in.yaw_rate_rad_s}};
-  for (const auto& [name, value] : fields) {
-    if (!std::isfinite(value)) {
-      *which = name;
-      return false;
+// Finite and physically possible: bounds far beyond any tracked vehicle, there only so that the
+// products in Eq. 18-25 cannot overflow into inf or NaN.
+constexpr double kMaxSpeedMS = 100.0;
+constexpr double kMaxRateRadS = 100.0;
+constexpr double kMaxAngleRad = 1e6;
+
+std::string check_inputs(const ControlInputs& in) {
+  const struct {
+    const char* name;
+    double value;
+    double bound;
+  } fields[] = {{"v_d_m_s", in.v_d_m_s, kMaxSpeedMS},
+                {"psi_d_rad", in.psi_d_rad, kMaxAngleRad},
+                {"psi_rate_d_rad_s", in.psi_rate_d_rad_s, kMaxRateRadS},
+                {"v_m_s", in.v_m_s, kMaxSpeedMS},
+                {"psi_rad", in.psi_rad, kMaxAngleRad},
+                {"yaw_rate_rad_s", in.yaw_rate_rad_s, kMaxRateRadS}};
+  for (const auto& f : fields) {
+    if (!std::isfinite(f.value)) return std::string("control: input ") + f.name + " is not finite";
+    if (std::abs(f.value) > f.bound) {
+      std::ostringstream s;
+      s << "control: input " << f.name << " = " << f.value << " is beyond +-" << f.bound;
+      return s.str();
     }
   }
-  return true;
+  return "";
 }
 
 ControlOutput invalid(std::string reason) {
@@ -40,8 +54,7 @@ double wrap_angle_rad(double angle_rad) {
 
 void ControllerParams::declare(tp::params::Registry& r, const std::string& p) {
   r.add(p + "k_v_p", &gains.k_v_p, "1/s", 0.0, 1e4, "k_vP (k_sigma1): velocity P gain, Eq. 18")
-      .add(p + "k_v_i", &gains.k_v_i, "1/s^2", 0.0, 1e4,
-           "k_vI (k_sigma2): velocity I gain, Eq. 18")
+      .add(p + "k_v_i", &gains.k_v_i, "1/s^2", 0.0, 1e4, "k_vI (k_sigma2): velocity I gain, Eq. 18")
       .add(p + "k_psi_d", &gains.k_psi_d, "1/s", 0.0, 1e4,
            "k_psiD (k_delta1): heading-rate gain, Eq. 19")
       .add(p + "k_psi_p", &gains.k_psi_p, "1/s^2", 0.0, 1e5,
@@ -60,8 +73,9 @@ void ControllerParams::declare(tp::params::Registry& r, const std::string& p) {
 
 void ControllerParams::validate() const {
   using tp::params::require;
-  const double values[] = {gains.k_v_p, gains.k_v_i, gains.k_psi_d, gains.k_psi_p, gains.k_psi,
-                           model_mass_kg, model_inertia_kg_m2, max_sprocket_rad_s, max_slip,
+  const double values[] = {gains.k_v_p,           gains.k_v_i,        gains.k_psi_d,
+                           gains.k_psi_p,         gains.k_psi,        model_mass_kg,
+                           model_inertia_kg_m2,   max_sprocket_rad_s, max_slip,
                            integral_force_limit_n};
   for (double v : values) require(std::isfinite(v), "control: a parameter is not finite");
   require(gains.k_v_p >= 0 && gains.k_v_i >= 0 && gains.k_psi_d >= 0 && gains.k_psi_p >= 0 &&
@@ -70,7 +84,8 @@ void ControllerParams::validate() const {
   require(model_mass_kg > 0, "control: model_mass_kg must be > 0");
   require(model_inertia_kg_m2 > 0, "control: model_inertia_kg_m2 must be > 0");
   require(max_sprocket_rad_s > 0, "control: max_sprocket_rad_s must be > 0");
-  require(max_slip >= 0 && max_slip < 1, "control: max_slip must be in [0, 1) (Eq. 24-25 divide by 1 - i)");
+  require(max_slip >= 0 && max_slip < 1,
+          "control: max_slip must be in [0, 1) (Eq. 24-25 divide by 1 - i)");
   require(integral_force_limit_n >= 0, "control: integral_force_limit_n must be >= 0");
 }
 
@@ -89,8 +104,9 @@ TrackSpeedController::TrackSpeedController(const ControllerParams& params,
           "control: vehicle sprocket_radius_m must be > 0");
   require(curve_.min_force_n() <= 0 && curve_.max_force_n() > 0,
           "control: the slip curve must contain zero net force (steady running) and positive "
-          "forces; it spans [" + std::to_string(curve_.min_force_n()) + ", " +
-              std::to_string(curve_.max_force_n()) + "] N");
+          "forces; it spans [" +
+              std::to_string(curve_.min_force_n()) + ", " + std::to_string(curve_.max_force_n()) +
+              "] N");
   require(curve_.zero_force_slip() < params_.max_slip,
           "control: the curve's zero-force slip " + std::to_string(curve_.zero_force_slip()) +
               " is not below max_slip " + std::to_string(params_.max_slip));
@@ -119,7 +135,8 @@ ControlOutput TrackSpeedController::compute(const ControlInputs& in, double e_v,
       -(params_.model_inertia_kg_m2 / b) * (g.k_psi_d * edot_psi + g.k_psi_p * e_psi);
 
   // Each track's net force must stay in [fmin, fmax]/2 (the curve is the total of two tracks).
-  // Heading first: |F_delta| <= (fmax - fmin)/2, then F_sigma in [fmin + |F_delta|, fmax - |F_delta|].
+  // Heading first: |F_delta| <= (fmax - fmin)/2, then F_sigma in [fmin + |F_delta|, fmax -
+  // |F_delta|].
   const double fmin = curve_.min_force_n();
   const double fmax = curve_.max_force_n();
   const double delta_lim = 0.5 * (fmax - fmin);
@@ -166,8 +183,8 @@ ControlOutput TrackSpeedController::compute(const ControlInputs& in, double e_v,
 }
 
 ControlOutput TrackSpeedController::update(const ControlInputs& in, double dt_s) {
-  std::string which;
-  if (!finite_inputs(in, &which)) return invalid("control: input " + which + " is not finite");
+  const std::string bad = check_inputs(in);
+  if (!bad.empty()) return invalid(bad);
   if (!std::isfinite(dt_s) || dt_s <= 0) {
     std::ostringstream s;
     s << "control: dt_s " << dt_s << " must be finite and > 0";
@@ -178,18 +195,19 @@ ControlOutput TrackSpeedController::update(const ControlInputs& in, double dt_s)
   const double e_psi = wrap_angle_rad(in.psi_d_rad - in.psi_rad);  // Eq. 13
   const double edot_psi = in.psi_rate_d_rad_s - in.yaw_rate_rad_s;
 
-  // Conditional integration: try the advanced integral, keep the old one if the step would push
-  // the force or the sprockets further into a limit.
-  const double tried = clamp_integral(integral_m_ + e_v * dt_s);
+  // Conditional integration: the integral advances only if the output with the integral as it
+  // stands is not already in a limit that this step's error would push further into.
   int sigma_dir = 0;
-  ControlOutput out = compute(in, e_v, e_psi, edot_psi, tried, &sigma_dir);
+  ControlOutput out = compute(in, e_v, e_psi, edot_psi, integral_m_, &sigma_dir);
   const double forward = in.v_d_m_s >= 0 ? 1.0 : -1.0;
   const bool pushes_force = sigma_dir != 0 && sigma_dir * e_v > 0;
   const bool pushes_speed = out.speed_limited && forward * e_v > 0;
-  if ((pushes_force || pushes_speed) && tried != integral_m_) {
-    out = compute(in, e_v, e_psi, edot_psi, integral_m_, &sigma_dir);
-  } else {
-    integral_m_ = tried;
+  if (!pushes_force && !pushes_speed) {
+    const double advanced = clamp_integral(integral_m_ + e_v * dt_s);
+    if (advanced != integral_m_) {
+      integral_m_ = advanced;
+      out = compute(in, e_v, e_psi, edot_psi, integral_m_, &sigma_dir);
+    }
   }
   return out;
 }

@@ -26,14 +26,15 @@
 //  - Force limits: each track's net force is kept inside [min_force_n, max_force_n]/2 of the curve.
 //    Heading comes first: F_delta is limited to what the tracks can give, then F_sigma is limited
 //    to what is left. Path tracking depends on heading; a speed error only delays the vehicle.
-//  - Anti-windup by conditional integration: int e_v is not advanced when that would push F_sigma
-//    further into its limit, or push the sprockets further into their speed limit. The integral's
-//    force M k_vI int e_v is also clamped to +-integral_force_limit_n.
+//  - Anti-windup by conditional integration: int e_v is not advanced while F_sigma (or a sprocket)
+//    is in a limit that e_v would push further into; the integral can overrun by one step at most.
+//    The integral's force M k_vI int e_v is also clamped to +-integral_force_limit_n.
 //  - Desired slips are clamped to <= max_slip (< 1) so 1/(1 - i) stays finite.
 //  - Sprocket saturation scales BOTH speeds by the same factor, which keeps their ratio and so the
 //    commanded turn radius.
-//  - Any non-finite input or a bad dt gives a zero command with valid = false and the reason; the
-//    integral is left untouched.
+//  - Any non-finite input, an absurd one (|speed| > 100 m/s, |rate| > 100 rad/s, |angle| > 1e6
+//    rad) or a bad dt gives a zero command with valid = false and the reason; the integral is
+//    left untouched.
 #pragma once
 
 #include <string>
@@ -59,10 +60,10 @@ struct ControlGains {
 /// inertia (5988 kg m^2), not a physical one (see control/control_presets.hpp).
 struct ControllerParams {
   ControlGains gains;
-  double model_mass_kg = 167.0;        ///< M in Eq. 18 [kg]
-  double model_inertia_kg_m2 = 19.1;   ///< I in Eq. 19 [kg m^2]
-  double max_sprocket_rad_s = 10.0;    ///< |w| limit of either sprocket [rad/s]
-  double max_slip = 0.9;               ///< upper clamp of the desired slips [-], < 1
+  double model_mass_kg = 167.0;           ///< M in Eq. 18 [kg]
+  double model_inertia_kg_m2 = 19.1;      ///< I in Eq. 19 [kg m^2]
+  double max_sprocket_rad_s = 10.0;       ///< |w| limit of either sprocket [rad/s]
+  double max_slip = 0.9;                  ///< upper clamp of the desired slips [-], < 1
   double integral_force_limit_n = 300.0;  ///< |M k_vI int e_v| limit [N]
 
   void declare(tp::params::Registry& r, const std::string& prefix = "control.");
@@ -81,16 +82,16 @@ struct ControlInputs {
 };
 
 struct ControlOutput {
-  double left_rad_s = 0.0;    ///< left sprocket speed command [rad/s], forward positive
-  double right_rad_s = 0.0;   ///< right sprocket speed command [rad/s]
-  double slip_left_d = 0.0;   ///< desired slip of the left track [-]
-  double slip_right_d = 0.0;  ///< desired slip of the right track [-]
-  double f_sigma_n = 0.0;     ///< F_sigma after limits [N] (Eq. 18)
-  double f_delta_n = 0.0;     ///< F_delta after limits [N] (Eq. 19)
-  double f_left_n = 0.0;      ///< desired net force of the left track [N] (Eq. 20)
-  double f_right_n = 0.0;     ///< desired net force of the right track [N] (Eq. 21)
-  double e_v_m_s = 0.0;       ///< e_v [m/s] (Eq. 12)
-  double e_psi_rad = 0.0;     ///< e_psi wrapped to (-pi, pi] [rad] (Eq. 13)
+  double left_rad_s = 0.0;     ///< left sprocket speed command [rad/s], forward positive
+  double right_rad_s = 0.0;    ///< right sprocket speed command [rad/s]
+  double slip_left_d = 0.0;    ///< desired slip of the left track [-]
+  double slip_right_d = 0.0;   ///< desired slip of the right track [-]
+  double f_sigma_n = 0.0;      ///< F_sigma after limits [N] (Eq. 18)
+  double f_delta_n = 0.0;      ///< F_delta after limits [N] (Eq. 19)
+  double f_left_n = 0.0;       ///< desired net force of the left track [N] (Eq. 20)
+  double f_right_n = 0.0;      ///< desired net force of the right track [N] (Eq. 21)
+  double e_v_m_s = 0.0;        ///< e_v [m/s] (Eq. 12)
+  double e_psi_rad = 0.0;      ///< e_psi wrapped to (-pi, pi] [rad] (Eq. 13)
   bool force_limited = false;  ///< F_sigma or F_delta was cut to the curve's force range
   bool slip_clamped = false;   ///< a slip lookup fell off the curve or hit max_slip
   bool speed_limited = false;  ///< sprocket speeds were scaled down to max_sprocket_rad_s

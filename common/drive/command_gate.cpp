@@ -53,7 +53,9 @@ const char* to_string(GateState s) {
   return "?";
 }
 
-CommandGate::CommandGate(const DriveLimits& limits) : limits_(limits) { limits_.validate(); }
+CommandGate::CommandGate(const DriveLimits& limits) : limits_(limits) {
+  limits_.validate();
+}
 
 void CommandGate::set_armed(bool armed) {
   if (armed && !armed_) {
@@ -75,12 +77,12 @@ CommandVerdict CommandGate::on_command(double left_rad_s, double right_rad_s, do
                        num(cmd_stamp_s_) + " s"};
   }
   if (has_arm_now_ && stamp_s < arm_now_s_) {
-    return {false, "stamp " + num(stamp_s) + " s is from before arming at " + num(arm_now_s_) +
-                       " s"};
+    return {false,
+            "stamp " + num(stamp_s) + " s is from before arming at " + num(arm_now_s_) + " s"};
   }
   if (has_now_ && stamp_s > last_now_s_ + limits_.command_timeout_s) {
-    return {false, "stamp " + num(stamp_s) + " s is in the future (now " + num(last_now_s_) +
-                       " s)"};
+    return {false,
+            "stamp " + num(stamp_s) + " s is in the future (now " + num(last_now_s_) + " s)"};
   }
   has_command_ = true;
   has_stamp_ = true;

@@ -15,8 +15,8 @@ namespace tp::drive {
 
 /// One reading of the drivers' encoders.
 struct Feedback {
-  tp::time::Nanos stamp_ns = 0;  ///< bus-clock time of the reading [ns]
-  std::int64_t left_counts = 0;  ///< left sprocket encoder, accumulated, forward positive [counts]
+  tp::time::Nanos stamp_ns = 0;   ///< bus-clock time of the reading [ns]
+  std::int64_t left_counts = 0;   ///< left sprocket encoder, accumulated, forward positive [counts]
   std::int64_t right_counts = 0;  ///< right sprocket encoder [counts]
   double left_rad_s = 0.0;        ///< left sprocket speed, forward positive [rad/s]
   double right_rad_s = 0.0;       ///< right sprocket speed [rad/s]

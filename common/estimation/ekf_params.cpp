@@ -6,10 +6,10 @@
 namespace tp::estimation {
 
 void EkfParams::declare(tp::params::Registry& r, const std::string& p) {
-  r.add(p + "track_speed_noise_density", &track_speed_noise_density, "(rad/s)/sqrt(Hz)", 0.0,
-        100.0, "white noise on each measured sprocket speed")
-      .add(p + "lateral_velocity_noise_density", &lateral_velocity_noise_density,
-           "(m/s)/sqrt(Hz)", 0.0, 10.0, "sideways body velocity noise (hose drag)")
+  r.add(p + "track_speed_noise_density", &track_speed_noise_density, "(rad/s)/sqrt(Hz)", 0.0, 100.0,
+        "white noise on each measured sprocket speed")
+      .add(p + "lateral_velocity_noise_density", &lateral_velocity_noise_density, "(m/s)/sqrt(Hz)",
+           0.0, 10.0, "sideways body velocity noise (hose drag)")
       .add(p + "yaw_rate_noise_density", &yaw_rate_noise_density, "(rad/s)/sqrt(Hz)", 0.0, 10.0,
            "yaw disturbance not explained by the track kinematics")
       .add(p + "slip_random_walk", &slip_random_walk, "1/sqrt(s)", 0.0, 10.0,
@@ -18,6 +18,8 @@ void EkfParams::declare(tp::params::Registry& r, const std::string& p) {
            "random walk of the gyro bias")
       .add(p + "gyro_noise_std_rad_s", &gyro_noise_std_rad_s, "rad/s", 1e-9, 10.0,
            "white noise of one gyro sample")
+      .add(p + "gyro_window_s", &gyro_window_s, "s", 0.0, 5.0,
+           "the gyro is fused as its mean over this window (0: every sample)")
       .add(p + "initial_slip", &initial_slip, "-", -1.0, 0.99,
            "slip of both tracks before any estimate")
       .add(p + "initial_slip_std", &initial_slip_std, "-", 0.0, 2.0,
@@ -60,10 +62,13 @@ void EkfParams::validate() const {
           "fusion: valid_max_position_std_m must be below max_position_std_m (the cap), or the "
           "estimate could never become invalid");
   require(max_step_s < history_s, "fusion: max_step_s must be shorter than history_s");
+  require(gyro_window_s < history_s, "fusion: gyro_window_s must be shorter than history_s");
   require(gyro_noise_std_rad_s > 0, "fusion: gyro_noise_std_rad_s must be positive");
 }
 
-double EkfParams::gate_threshold() const { return chi_square_3dof_quantile(gate_probability); }
+double EkfParams::gate_threshold() const {
+  return chi_square_3dof_quantile(gate_probability);
+}
 
 namespace {
 // CDF of chi-square with 3 dof: erf(sqrt(x/2)) - sqrt(2x/pi) exp(-x/2).

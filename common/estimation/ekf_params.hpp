@@ -16,7 +16,7 @@ struct EkfParams {
   // --- process noise (continuous-time densities) -------------------------------------------
   /// White noise on each measured sprocket speed: encoder quantisation and the short-term slip
   /// fluctuation that the slip random walk is too slow to follow.
-  double track_speed_noise_density = 0.05;  ///< (rad/s)/sqrt(Hz)
+  double track_speed_noise_density = 0.02;  ///< (rad/s)/sqrt(Hz)
   /// Sideways velocity in the body frame: the riser/hose drags the vehicle across its tracks.
   double lateral_velocity_noise_density = 0.01;  ///< (m/s)/sqrt(Hz)
   /// Yaw disturbance the track kinematics do not explain (hose torque, soil berms).
@@ -25,6 +25,9 @@ struct EkfParams {
   double gyro_bias_random_walk = 1e-5;    ///< (rad/s)/sqrt(s)
   // --- measurement noise --------------------------------------------------------------------
   double gyro_noise_std_rad_s = 0.002;  ///< white noise of one gyro sample [rad/s]
+  /// The gyro is fused as its mean over this window against the mean sprocket speeds over the
+  /// same window (see gyro_update); 0 fuses every sample [s].
+  double gyro_window_s = 0.1;
   // --- initial state and covariance ---------------------------------------------------------
   /// Fig. 11: the net track force is zero at about 3 % slip, so a vehicle that moves slips more.
   double initial_slip = 0.03;
@@ -40,11 +43,11 @@ struct EkfParams {
   /// really is somewhere else), the pose is re-initialised at the latest fix.
   int gate_max_consecutive_rejects = 5;
   // --- history (late fixes are applied at their capture time) -------------------------------
-  double history_s = 10.0;          ///< inputs older than this (behind the newest) are dropped [s]
-  int history_max_events = 50000;   ///< hard bound on the stored inputs
+  double history_s = 10.0;         ///< inputs older than this (behind the newest) are dropped [s]
+  int history_max_events = 50000;  ///< hard bound on the stored inputs
   // --- integration and input sanity ---------------------------------------------------------
-  double max_step_s = 0.02;          ///< longest single prediction step [s]
-  double track_timeout_s = 0.5;      ///< held sprocket speeds older than this count as zero [s]
+  double max_step_s = 0.02;              ///< longest single prediction step [s]
+  double track_timeout_s = 0.5;          ///< held sprocket speeds older than this count as zero [s]
   double max_track_speed_rad_s = 200.0;  ///< larger sprocket speeds are rejected as invalid
   double max_gyro_rate_rad_s = 10.0;     ///< larger gyro rates are rejected as invalid
   // --- validity -----------------------------------------------------------------------------

@@ -1,3 +1,5 @@
+// TrackEkf: input validation, entry points and estimates (history and replay in
+// track_ekf_replay.cpp).
 #include "estimation/track_ekf.hpp"
 
 #include <algorithm>
@@ -10,13 +12,17 @@ namespace {
 // Stamps beyond this (about 146 years) are rejected so that stamp + timeout never overflows.
 constexpr Nanos kMaxStamp = std::numeric_limits<Nanos>::max() / 2;
 
-bool stamp_ok(Nanos t) { return t >= 0 && t <= kMaxStamp; }
+bool stamp_ok(Nanos t) {
+  return t >= 0 && t <= kMaxStamp;
+}
 
 bool finite(const StateVector& x, const StateMatrix& P) {
   return x.allFinite() && P.allFinite();
 }
 
-FixResult invalid(const char* why) { return {FixStatus::RejectedInvalid, 0.0, why}; }
+FixResult invalid(const char* why) {
+  return {FixStatus::RejectedInvalid, 0.0, why};
+}
 
 /// Reads a row-major 3x3 pose covariance; empty reason when it is finite, symmetric and positive
 /// definite.
@@ -108,12 +114,21 @@ FixResult TrackEkf::on_fix(Nanos capture_stamp, double x_m, double y_m, double y
     r = insert(std::move(e));
   }
   switch (r.status) {
-    case FixStatus::Accepted: ++stats_.fixes_accepted; break;
+    case FixStatus::Accepted:
+      ++stats_.fixes_accepted;
+      break;
     case FixStatus::Initialised:
-    case FixStatus::Reinitialised: ++stats_.fixes_initialised; break;
-    case FixStatus::RejectedGate: ++stats_.fixes_gated; break;
-    case FixStatus::RejectedStale: break;  // counted in insert()
-    case FixStatus::RejectedInvalid: ++stats_.rejected_invalid; break;
+    case FixStatus::Reinitialised:
+      ++stats_.fixes_initialised;
+      break;
+    case FixStatus::RejectedGate:
+      ++stats_.fixes_gated;
+      break;
+    case FixStatus::RejectedStale:
+      break;  // counted in insert()
+    case FixStatus::RejectedInvalid:
+      ++stats_.rejected_invalid;
+      break;
   }
   return r;
 }
@@ -140,165 +155,6 @@ FixResult TrackEkf::init(Nanos stamp, double x_m, double y_m, double yaw_rad,
   if (r.status == FixStatus::Initialised) ++stats_.fixes_initialised;
   if (r.status == FixStatus::RejectedInvalid) ++stats_.rejected_invalid;
   return r;
-}
-
-bool TrackEkf::stale(Nanos stamp) const {
-  if (pruned_ && stamp < base_stamp_) return true;
-  if (events_.empty()) return false;
-  return stamp < events_.back().stamp - tp::time::from_seconds(p_.history_s);
-}
-
-FixResult TrackEkf::insert(Event e) {
-  if (stale(e.stamp)) {
-    ++stats_.rejected_stale;
-    return {FixStatus::RejectedStale, 0.0, "older than the history"};
-  }
-  // After every stored input with a stamp <= e.stamp: equal stamps keep their arrival order.
-  auto pos = std::upper_bound(events_.begin(), events_.end(), e.stamp,
-                              [](Nanos s, const Event& ev) { return s < ev.stamp; });
-  Filter f = pos == events_.begin() ? base_ : std::prev(pos)->after;
-  const FixResult result = apply(f, e);
-  if (result.status == FixStatus::RejectedInvalid) return result;
-  e.after = f;
-  pos = events_.insert(pos, std::move(e));
-  if (std::next(pos) != events_.end()) {
-    ++stats_.replays;
-    for (auto it = std::next(pos); it != events_.end(); ++it) {
-      apply(f, *it);  // a replayed input that now fails leaves f as it was
-      it->after = f;
-    }
-  }
-  current_ = f;
-  prune();
-  return result;
-}
-
-void TrackEkf::prune() {
-  const Nanos horizon = events_.back().stamp - tp::time::from_seconds(p_.history_s);
-  while (events_.size() > 1 && (events_.front().stamp < horizon ||
-                                events_.size() > static_cast<size_t>(p_.history_max_events))) {
-    base_ = std::move(events_.front().after);
-    base_stamp_ = events_.front().stamp;
-    pruned_ = true;
-    events_.pop_front();
-  }
-}
-
-void TrackEkf::predict_to(Filter& f, Nanos t) const {
-  if (!f.initialised) return;
-  const Nanos max_step = std::max<Nanos>(1, tp::time::from_seconds(p_.max_step_s));
-  const Nanos timeout = tp::time::from_seconds(p_.track_timeout_s);
-  while (f.t < t) {
-    Nanos end = t;
-    double wl = 0, wr = 0;
-    const bool moving = f.have_tracks && (f.left_rad_s != 0 || f.right_rad_s != 0) &&
-                        f.t < f.tracks_stamp + timeout;
-    if (moving) {
-      end = std::min({t, f.tracks_stamp + timeout, f.t + max_step});
-      wl = f.left_rad_s;
-      wr = f.right_rad_s;
-    }
-    // Standing still the model is linear (F = I), so one step of any length is exact.
-    predict(f.x, f.P, wl, wr, tp::time::to_seconds(end - f.t), v_, p_);
-    f.t = end;
-  }
-}
-
-void TrackEkf::set_pose(Filter& f, const Event& e) const {
-  if (f.initialised) {
-    predict_to(f, e.stamp);  // slips and bias keep their (grown) uncertainty
-    f.P.block<3, kStateSize - 3>(0, 3).setZero();
-    f.P.block<kStateSize - 3, 3>(3, 0).setZero();
-    f.P.topLeftCorner<3, 3>() = e.R;
-  } else {
-    f.x.setZero();
-    f.x(kSlipLeft) = f.x(kSlipRight) = p_.initial_slip;
-    f.P = initial_covariance(e.R, p_);
-  }
-  f.x(kX) = e.a;
-  f.x(kY) = e.b;
-  f.x(kYaw) = e.c;
-  f.initialised = true;
-  f.t = e.stamp;
-  f.last_fix_stamp = e.stamp;
-  f.rejected.clear();
-}
-
-FixResult TrackEkf::apply(Filter& f, const Event& e) const {
-  switch (e.kind) {
-    case Kind::Tracks:
-      predict_to(f, e.stamp);
-      f.left_rad_s = e.a;
-      f.right_rad_s = e.b;
-      f.have_tracks = true;
-      f.tracks_stamp = e.stamp;
-      return {FixStatus::Accepted, 0.0, ""};
-    case Kind::Gyro: {
-      if (!f.initialised) return {FixStatus::Accepted, 0.0, "not initialised: ignored"};
-      Filter g = f;
-      predict_to(g, e.stamp);
-      const bool fresh = g.have_tracks && g.t < g.tracks_stamp + tp::time::from_seconds(
-                                                                  p_.track_timeout_s);
-      gyro_update(g.x, g.P, e.a, fresh ? g.left_rad_s : 0.0, fresh ? g.right_rad_s : 0.0, v_,
-                  p_);
-      if (!finite(g.x, g.P)) return invalid("gyro update not finite");
-      f = std::move(g);
-      return {FixStatus::Accepted, 0.0, ""};
-    }
-    case Kind::Fix: return apply_fix(f, e);
-    case Kind::Init: set_pose(f, e); return {FixStatus::Initialised, 0.0, "init"};
-  }
-  return invalid("unknown input");
-}
-
-FixResult TrackEkf::apply_fix(Filter& f, const Event& e) const {
-  if (!f.initialised) {
-    set_pose(f, e);
-    return {FixStatus::Initialised, 0.0, "first fix"};
-  }
-  Filter g = f;
-  predict_to(g, e.stamp);
-  const Eigen::Vector3d z(e.a, e.b, e.c);
-  const PoseInnovation in = pose_innovation(g.x, g.P, z, e.R);
-  if (!std::isfinite(in.nis)) return invalid("innovation not finite");
-  if (in.nis <= gate_) {
-    pose_update(g.x, g.P, in, e.R, p_);
-    if (!finite(g.x, g.P)) return invalid("fix update not finite");
-    g.last_fix_stamp = e.stamp;
-    g.rejected.clear();
-    f = std::move(g);
-    return {FixStatus::Accepted, in.nis, ""};
-  }
-  // Gated: the state stays as it was (not even predicted), only the run of rejections grows.
-  f.rejected.push_back({in.nu, in.S});
-  const size_t n = static_cast<size_t>(p_.gate_max_consecutive_rejects);
-  if (f.rejected.size() > n) f.rejected.erase(f.rejected.begin());
-  if (f.rejected.size() >= n && consistent(f.rejected)) {
-    set_pose(g, e);
-    f = std::move(g);
-    return {FixStatus::Reinitialised, in.nis, "consistent run of gated fixes: pose reset"};
-  }
-  return {FixStatus::RejectedGate, in.nis, "innovation outside the gate"};
-}
-
-bool TrackEkf::consistent(const std::vector<Rejected>& run) const {
-  // A genuine jump shifts every innovation by the same offset; scattered outliers do not. Each
-  // innovation must lie within the gate of the run's mean, under its own S.
-  std::vector<Eigen::Vector3d> d;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Rejected& r : run) {
-    Eigen::Vector3d di = r.nu - run.front().nu;
-    di(2) = wrap_angle(di(2));
-    d.push_back(di);
-    mean += di;
-  }
-  mean /= static_cast<double>(run.size());
-  for (size_t i = 0; i < run.size(); ++i) {
-    Eigen::Vector3d r = d[i] - mean;
-    r(2) = wrap_angle(r(2));
-    if (!(r.dot(run[i].S.llt().solve(r)) <= gate_)) return false;
-  }
-  return true;
 }
 
 NavEstimate TrackEkf::estimate() const {
@@ -352,28 +208,37 @@ NavEstimate TrackEkf::make_estimate(const Filter& f, Nanos stamp) const {
   n.position_std_m = std::sqrt(std::max(0.0, largest));
   n.time_since_fix_s = tp::time::to_seconds(stamp - f.last_fix_stamp);
   n.tracks_age_s = f.have_tracks ? tp::time::to_seconds(stamp - f.tracks_stamp) : 0.0;
-  n.valid = n.time_since_fix_s <= p_.fix_timeout_s ||
-            n.position_std_m <= p_.valid_max_position_std_m;
+  n.valid =
+      n.time_since_fix_s <= p_.fix_timeout_s || n.position_std_m <= p_.valid_max_position_std_m;
   return n;
 }
 
 const char* to_string(FixStatus s) {
   switch (s) {
-    case FixStatus::Accepted: return "accepted";
-    case FixStatus::Initialised: return "initialised";
-    case FixStatus::Reinitialised: return "reinitialised";
-    case FixStatus::RejectedGate: return "rejected_gate";
-    case FixStatus::RejectedStale: return "rejected_stale";
-    case FixStatus::RejectedInvalid: return "rejected_invalid";
+    case FixStatus::Accepted:
+      return "accepted";
+    case FixStatus::Initialised:
+      return "initialised";
+    case FixStatus::Reinitialised:
+      return "reinitialised";
+    case FixStatus::RejectedGate:
+      return "rejected_gate";
+    case FixStatus::RejectedStale:
+      return "rejected_stale";
+    case FixStatus::RejectedInvalid:
+      return "rejected_invalid";
   }
   return "unknown";
 }
 
 const char* to_string(InputStatus s) {
   switch (s) {
-    case InputStatus::Accepted: return "accepted";
-    case InputStatus::RejectedInvalid: return "rejected_invalid";
-    case InputStatus::RejectedStale: return "rejected_stale";
+    case InputStatus::Accepted:
+      return "accepted";
+    case InputStatus::RejectedInvalid:
+      return "rejected_invalid";
+    case InputStatus::RejectedStale:
+      return "rejected_stale";
   }
   return "unknown";
 }

@@ -38,7 +38,7 @@ enum class FixStatus {
 
 struct FixResult {
   FixStatus status = FixStatus::RejectedInvalid;
-  double nis = 0;            ///< normalised innovation squared (0 when not computed)
+  double nis = 0;           ///< normalised innovation squared (0 when not computed)
   const char* reason = "";  ///< why, for logs (static string)
 };
 
@@ -49,15 +49,15 @@ struct NavEstimate {
   bool initialised = false;  ///< a fix (or init()) has set the pose
   bool valid = false;        ///< initialised and not (fix-starved and too uncertain)
   double x_m = 0, y_m = 0, yaw_rad = 0;
-  double speed_m_s = 0;       ///< body forward speed from the tracks and estimated slips
-  double yaw_rate_rad_s = 0;  ///< kinematic yaw rate from the tracks and estimated slips
+  double speed_m_s = 0;                  ///< body forward speed from the tracks and estimated slips
+  double yaw_rate_rad_s = 0;             ///< kinematic yaw rate from the tracks and estimated slips
   double slip_left = 0, slip_right = 0;  ///< [-]
   double gyro_bias_rad_s = 0;
   /// Row-major 6x6, order [x_m, y_m, yaw_rad, slip_left, slip_right, gyro_bias_rad_s].
   std::array<double, 36> covariance{};
-  double position_std_m = 0;     ///< standard deviation along the worst horizontal axis [m]
-  double time_since_fix_s = 0;   ///< since the last accepted (or initialising) fix [s]
-  double tracks_age_s = 0;       ///< since the last sprocket speeds [s] (0 when none yet)
+  double position_std_m = 0;    ///< standard deviation along the worst horizontal axis [m]
+  double time_since_fix_s = 0;  ///< since the last accepted (or initialising) fix [s]
+  double tracks_age_s = 0;      ///< since the last sprocket speeds [s] (0 when none yet)
 };
 
 /// Counters of what happened to inputs when they arrived (replays do not count again).
@@ -113,6 +113,10 @@ class TrackEkf {
     bool have_tracks = false;
     Nanos tracks_stamp = 0;
     Nanos last_fix_stamp = 0;
+    // Gyro window: samples since window_start, and the sprocket angles turned since then.
+    Nanos window_start = 0;
+    int gyro_samples = 0;
+    double gyro_sum_rad_s = 0, left_angle_rad = 0, right_angle_rad = 0;
     std::vector<Rejected> rejected;  // innovations of the current run of gated fixes
   };
   enum class Kind { Tracks, Gyro, Fix, Init };
@@ -129,6 +133,7 @@ class TrackEkf {
   FixResult apply_fix(Filter& f, const Event& e) const;
   void predict_to(Filter& f, Nanos t) const;
   void set_pose(Filter& f, const Event& e) const;
+  bool apply_gyro(Filter& f, const Event& e) const;
   bool consistent(const std::vector<Rejected>& runs) const;
   NavEstimate make_estimate(const Filter& f, Nanos stamp) const;
   bool stale(Nanos stamp) const;

@@ -73,8 +73,8 @@ StateVector propagate(const StateVector& x, double wl, double wr, double dt,
   return xn;
 }
 
-StateMatrix process_noise(const StateVector& x, double dt,
-                          const tp::vehicle::VehicleParams& v, const EkfParams& p) {
+StateMatrix process_noise(const StateVector& x, double dt, const tp::vehicle::VehicleParams& v,
+                          const EkfParams& p) {
   const double r = v.sprocket_radius_m, b = v.half_gauge_m;
   const double c = std::cos(x(kYaw)), s = std::sin(x(kYaw));
   // Continuous-time input map of the two sprocket speeds.
@@ -115,8 +115,8 @@ void predict(StateVector& x, StateMatrix& P, double wl, double wr, double dt,
   cap_covariance(P, p);
 }
 
-PoseInnovation pose_innovation(const StateVector& x, const StateMatrix& P,
-                               const Eigen::Vector3d& z, const Eigen::Matrix3d& R) {
+PoseInnovation pose_innovation(const StateVector& x, const StateMatrix& P, const Eigen::Vector3d& z,
+                               const Eigen::Matrix3d& R) {
   PoseInnovation in;
   in.nu = z - x.head<3>();
   in.nu(2) = wrap_angle(in.nu(2));
@@ -134,7 +134,7 @@ void pose_update(StateVector& x, StateMatrix& P, const PoseInnovation& innov,
 }
 
 double gyro_update(StateVector& x, StateMatrix& P, double rate, double wl, double wr,
-                   const tp::vehicle::VehicleParams& v, const EkfParams& p) {
+                   double variance, const tp::vehicle::VehicleParams& v, const EkfParams& p) {
   const double r = v.sprocket_radius_m, b = v.half_gauge_m;
   Eigen::Matrix<double, 1, kStateSize> H = Eigen::Matrix<double, 1, kStateSize>::Zero();
   H(kSlipLeft) = r * wl / (2.0 * b);
@@ -142,10 +142,20 @@ double gyro_update(StateVector& x, StateMatrix& P, double rate, double wl, doubl
   H(kGyroBias) = 1.0;
   Eigen::Matrix<double, 1, 1> nu, R, S;
   nu(0) = rate - (kinematic_yaw_rate(x, wl, wr, v) + x(kGyroBias));
-  R(0) = p.gyro_noise_std_rad_s * p.gyro_noise_std_rad_s;
+  R(0) = variance;
   S = H * P * H.transpose() + R;
   joseph_update<1>(x, P, H, nu, S, R, p);
   return nu(0);
+}
+
+double gyro_variance(const StateVector& x, int samples, double window_s,
+                     const tp::vehicle::VehicleParams& v, const EkfParams& p) {
+  const double g = p.gyro_noise_std_rad_s * p.gyro_noise_std_rad_s / std::max(1, samples);
+  if (!(window_s > 0)) return g;
+  const double k = v.sprocket_radius_m / (2.0 * v.half_gauge_m);
+  const double q = p.track_speed_noise_density * p.track_speed_noise_density / window_s;
+  const double al = 1.0 - x(kSlipLeft), ar = 1.0 - x(kSlipRight);
+  return g + q * k * k * (al * al + ar * ar);
 }
 
 StateMatrix initial_covariance(const Eigen::Matrix3d& R, const EkfParams& p) {
@@ -159,9 +169,9 @@ StateMatrix initial_covariance(const Eigen::Matrix3d& R, const EkfParams& p) {
 }
 
 void cap_covariance(StateMatrix& P, const EkfParams& p) {
-  const double caps[kStateSize] = {p.max_position_std_m, p.max_position_std_m, kPi,
-                                   p.initial_slip_std,   p.initial_slip_std,
-                                   p.initial_gyro_bias_std_rad_s};
+  const double caps[kStateSize] = {
+      p.max_position_std_m, p.max_position_std_m, kPi,
+      p.initial_slip_std,   p.initial_slip_std,   p.initial_gyro_bias_std_rad_s};
   Eigen::Matrix<double, kStateSize, 1> d = Eigen::Matrix<double, kStateSize, 1>::Ones();
   bool any = false;
   for (int i = 0; i < kStateSize; ++i) {

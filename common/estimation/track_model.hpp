@@ -48,22 +48,34 @@ void predict(StateVector& x, StateMatrix& P, double left_rad_s, double right_rad
 
 /// Innovation of an absolute pose fix z = [x_m, y_m, yaw_rad] with covariance R (yaw wrapped).
 struct PoseInnovation {
-  Eigen::Vector3d nu = Eigen::Vector3d::Zero();  ///< z - h(x), yaw component wrapped [m, m, rad]
+  Eigen::Vector3d nu = Eigen::Vector3d::Zero();     ///< z - h(x), yaw component wrapped [m, m, rad]
   Eigen::Matrix3d S = Eigen::Matrix3d::Identity();  ///< H P H^T + R
-  double nis = 0;                                  ///< nu^T S^-1 nu (chi-square, 3 dof)
+  double nis = 0;                                   ///< nu^T S^-1 nu (chi-square, 3 dof)
 };
-PoseInnovation pose_innovation(const StateVector& x, const StateMatrix& P,
-                               const Eigen::Vector3d& z, const Eigen::Matrix3d& R);
+PoseInnovation pose_innovation(const StateVector& x, const StateMatrix& P, const Eigen::Vector3d& z,
+                               const Eigen::Matrix3d& R);
 
 /// Joseph-form update with a pose fix; slips are clamped to [slip_min, slip_max] and the yaw
 /// wrapped afterwards. `innov` must come from pose_innovation on the same (x, P).
 void pose_update(StateVector& x, StateMatrix& P, const PoseInnovation& innov,
                  const Eigen::Matrix3d& R, const EkfParams& p);
 
-/// Joseph-form update with one gyro sample z = psidot(x, w) + bias [rad/s], variance
-/// p.gyro_noise_std_rad_s^2. Returns the innovation [rad/s].
+/// Joseph-form update with the gyro averaged over a window: z = mean gyro rate [rad/s] against
+/// psidot(x, mean sprocket speeds) + bias, with variance `variance_rad2_s2` (gyro_variance()).
+/// Averaging matters: the Jacobian d psidot / d slip is proportional to the sprocket speeds, so
+/// with single noisy samples the encoder noise in H correlates with the same noise in the
+/// innovation and pumps both slips upwards (bias ~ noise variance / innovation variance).
+/// Returns the innovation [rad/s].
 double gyro_update(StateVector& x, StateMatrix& P, double rate_rad_s, double left_rad_s,
-                   double right_rad_s, const tp::vehicle::VehicleParams& v, const EkfParams& p);
+                   double right_rad_s, double variance_rad2_s2, const tp::vehicle::VehicleParams& v,
+                   const EkfParams& p);
+
+/// Variance [(rad/s)^2] of the mean of `samples` gyro samples against the kinematic yaw rate of
+/// sprocket speeds averaged over `window_s` [s]: gyro_noise_std^2 / samples plus the sprocket
+/// noise density^2 / window through d psidot / d w. window_s <= 0 counts the held speeds as
+/// exact (only the gyro noise).
+double gyro_variance(const StateVector& x, int samples, double window_s,
+                     const tp::vehicle::VehicleParams& v, const EkfParams& p);
 
 /// Initial covariance: pose block R, slips initial_slip_std^2 (0 when not estimated), bias
 /// initial_gyro_bias_std_rad_s^2.

@@ -47,9 +47,11 @@ const char* to_string(Command c) {
 }
 
 std::optional<Command> parse_command(const std::string& text) {
-  for (Command c : {Command::Arm, Command::Disarm, Command::Start, Command::Pause,
-                    Command::Resume, Command::Abort}) {
-    if (text == to_string(c)) return c;
+  for (Command c : {Command::Arm, Command::Disarm, Command::Start, Command::Pause, Command::Resume,
+                    Command::Abort}) {
+    if (text == to_string(c)) {
+      return c;
+    }
   }
   return std::nullopt;
 }
@@ -134,7 +136,9 @@ Result MissionExecutor::command(Command cmd, bool nav_valid) {
     case Command::Start:
       switch (state_) {
         case State::Armed:
-          if (!nav_valid) return refuse("no valid navigation yet");
+          if (!nav_valid) {
+            return refuse("no valid navigation yet");
+          }
           guidance_->reset_rate_filter();
           return go(State::Running, "started");
         case State::Running:
@@ -145,16 +149,24 @@ Result MissionExecutor::command(Command cmd, bool nav_valid) {
           return refuse("not armed");
       }
     case Command::Pause:
-      if (state_ == State::Running) return go(State::Paused, "paused by operator");
-      if (state_ == State::Paused) return no_op();
+      if (state_ == State::Running) {
+        return go(State::Paused, "paused by operator");
+      }
+      if (state_ == State::Paused) {
+        return no_op();
+      }
       return refuse("not running");
     case Command::Resume:
       if (state_ == State::Paused) {
-        if (!nav_valid) return refuse("no valid navigation");
+        if (!nav_valid) {
+          return refuse("no valid navigation");
+        }
         guidance_->reset_rate_filter();  // the pause is a gap in psi_d, not a turn
         return go(State::Running, "resumed");
       }
-      if (state_ == State::Running) return no_op();
+      if (state_ == State::Running) {
+        return no_op();
+      }
       return refuse("not paused");
     case Command::Abort:
       switch (state_) {
@@ -188,13 +200,19 @@ StepOutput MissionExecutor::step(double x_m, double y_m, double yaw_rad, bool na
   if (std::isnan(link_age_s)) {  // +inf is allowed: never heard from the operator
     throw std::invalid_argument("mission executor: link_age_s is NaN");
   }
-  if (link_age_s < 0) throw std::invalid_argument("mission executor: negative link_age_s");
+  if (link_age_s < 0) {
+    throw std::invalid_argument("mission executor: negative link_age_s");
+  }
   const bool nav_ok =
       nav_valid && std::isfinite(x_m) && std::isfinite(y_m) && std::isfinite(yaw_rad);
-  if (nav_ok) held_yaw_rad_ = wrap_angle_rad(yaw_rad);
+  if (nav_ok) {
+    held_yaw_rad_ = wrap_angle_rad(yaw_rad);
+  }
 
   if (state_ != State::Running) {
-    if (guidance_ && nav_ok) last_status_ = guidance_->peek(x_m, y_m, yaw_rad).status;
+    if (guidance_ && nav_ok) {
+      last_status_ = guidance_->peek(x_m, y_m, yaw_rad).status;
+    }
     return idle_output(last_status_);
   }
   if (!nav_ok) {

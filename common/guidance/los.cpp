@@ -12,7 +12,9 @@ namespace {
 constexpr double kMinLosDistance_m = 1e-9;
 
 Law resolve_law(const std::string& override_law, Law mission_law) {
-  if (override_law == "mission") return mission_law;
+  if (override_law == "mission") {
+    return mission_law;
+  }
   return parse_law(override_law);
 }
 
@@ -96,7 +98,9 @@ GuidanceOutput LosGuidance::compute(double x_m, double y_m, double yaw_rad, doub
   // Advance while the vehicle is past the end of the active segment (u >= 1), never back: a
   // path that crosses itself must not capture the vehicle on a later or earlier pass.
   SegmentProjection p = path_.project(st.segment, x_m, y_m);
-  while (p.u >= 1 && p.segment < last) p = path_.project(p.segment + 1, x_m, y_m);
+  while (p.u >= 1 && p.segment < last) {
+    p = path_.project(p.segment + 1, x_m, y_m);
+  }
   st.segment = p.segment;
 
   const double delta_m = mission_.lookahead_m();
@@ -114,17 +118,19 @@ GuidanceOutput LosGuidance::compute(double x_m, double y_m, double yaw_rad, doub
 
   const Waypoint& end = path_.waypoints().back();
   // The radius test only on the last segment: a closed path starts where it ends.
-  const bool at_end = p.segment == last &&
-                      (p.u >= 1 || std::hypot(x_m - end.x_m, y_m - end.y_m) <=
-                                       mission_.accept_radius_m);
+  const bool at_end = p.segment == last && (p.u >= 1 || std::hypot(x_m - end.x_m, y_m - end.y_m) <=
+                                                            mission_.accept_radius_m);
 
   double psi_rad = 0;
   double offset_m = 0;
   if (law_ == Law::PaperLos) {
     const double dx = status.los.x_m - x_m;
     const double dy = status.los.y_m - y_m;
-    psi_rad = std::hypot(dx, dy) > kMinLosDistance_m ? wrap_angle_rad(std::atan2(dy, dx))  // Eq. 11
-                                                     : path_.tangent_heading_rad(s_m, 0.0);
+    if (std::hypot(dx, dy) > kMinLosDistance_m) {
+      psi_rad = wrap_angle_rad(std::atan2(dy, dx));  // Eq. 11
+    } else {
+      psi_rad = path_.tangent_heading_rad(s_m, 0.0);
+    }
   } else {
     offset_m = params_.ilos_gain * st.y_int;
     psi_rad = wrap_angle_rad(path_.tangent_heading_rad(s_m, params_.tangent_blend_m) -
@@ -132,7 +138,9 @@ GuidanceOutput LosGuidance::compute(double x_m, double y_m, double yaw_rad, doub
   }
 
   if (st.complete || at_end) {
-    if (!st.complete) st.held_heading_rad = psi_rad;
+    if (!st.complete) {
+      st.held_heading_rad = psi_rad;
+    }
     st.complete = true;
     st.have_prev = false;
     st.rate_rad_s = 0;

@@ -52,21 +52,21 @@ struct GuidanceParams {
 
 /// What the controller follows. Headings in the world frame, counter-clockwise from +x.
 struct Reference {
-  double speed_m_s = 0;            ///< v_d (Eq. 10), >= 0
-  double heading_rad = 0;          ///< psi_d, (-pi, pi]
-  double heading_rate_rad_s = 0;   ///< filtered d(psi_d)/dt
+  double speed_m_s = 0;           ///< v_d (Eq. 10), >= 0
+  double heading_rad = 0;         ///< psi_d, (-pi, pi]
+  double heading_rate_rad_s = 0;  ///< filtered d(psi_d)/dt
 };
 
 /// Where the vehicle is relative to the path, for the operator and for logging.
 struct Status {
-  std::size_t segment = 0;  ///< active segment n (way point n to n+1)
-  double u = 0;             ///< Eq. 7 on the active segment, unclamped
-  Point2 nearest;           ///< (x_d, y_d), Eq. 8-9 with u clamped (extended on the end segments)
-  Point2 los;               ///< the point K*L ahead along the path
-  double cross_track_m = 0;   ///< signed distance from the active segment, left positive
-  double along_track_m = 0;   ///< s of the nearest point [m]
-  double progress = 0;        ///< along_track / path length, in [0, 1]
-  double remaining_m = 0;     ///< path length - along_track, >= 0
+  std::size_t segment = 0;   ///< active segment n (way point n to n+1)
+  double u = 0;              ///< Eq. 7 on the active segment, unclamped
+  Point2 nearest;            ///< (x_d, y_d), Eq. 8-9 with u clamped (extended on the end segments)
+  Point2 los;                ///< the point K*L ahead along the path
+  double cross_track_m = 0;  ///< signed distance from the active segment, left positive
+  double along_track_m = 0;  ///< s of the nearest point [m]
+  double progress = 0;       ///< along_track / path length, in [0, 1]
+  double remaining_m = 0;    ///< path length - along_track, >= 0
   double heading_error_rad = 0;  ///< psi_d - yaw, wrapped to (-pi, pi]
   bool complete = false;
 };

@@ -24,14 +24,18 @@ struct Fail {
 };
 
 void check_id(const std::string& id, const Fail& fail) {
-  if (id.empty()) fail("id is empty");
+  if (id.empty()) {
+    fail("id is empty");
+  }
   if (id.size() > kMaxMissionIdLength) {
     fail("id '" + id.substr(0, 20) + "...' is " + std::to_string(id.size()) +
          " characters, more than " + std::to_string(kMaxMissionIdLength));
   }
   for (const char c : id) {
     // The id travels in topics and log file names: printable, no blanks.
-    if (c <= ' ' || c > '~') fail("id '" + id + "' contains a blank or non-printable character");
+    if (c <= ' ' || c > '~') {
+      fail("id '" + id + "' contains a blank or non-printable character");
+    }
   }
 }
 
@@ -50,7 +54,9 @@ void validate_mission(const Mission& m) {
       fail(at + "not a finite number (x_m " + num(w[i].x_m) + ", y_m " + num(w[i].y_m) +
            ", speed_m_s " + num(w[i].speed_m_s) + ")");
     }
-    if (w[i].speed_m_s < 0) fail(at + "negative speed_m_s " + num(w[i].speed_m_s));
+    if (w[i].speed_m_s < 0) {
+      fail(at + "negative speed_m_s " + num(w[i].speed_m_s));
+    }
     if (w[i].speed_m_s == 0 && i + 1 < w.size()) {
       fail(at + "zero speed_m_s before the last way point (the vehicle would stop there)");
     }
@@ -62,9 +68,11 @@ void validate_mission(const Mission& m) {
       }
     }
   }
-  if (!std::isfinite(m.los_k) || !std::isfinite(m.vehicle_length_m) || !(m.lookahead_m() > 0)) {
+  // Each factor on its own: a negative K times a negative L is positive but meaningless.
+  if (!std::isfinite(m.los_k) || !std::isfinite(m.vehicle_length_m) || !(m.los_k > 0) ||
+      !(m.vehicle_length_m > 0)) {
     fail("LOS distance K*L = " + num(m.los_k) + " * " + num(m.vehicle_length_m) +
-         " must be positive and finite");
+         " must be positive and finite (los_k > 0 and vehicle_length_m > 0)");
   }
   if (!std::isfinite(m.accept_radius_m) || m.accept_radius_m < 0) {
     fail("accept_radius_m " + num(m.accept_radius_m) + " must be finite and >= 0");
@@ -89,8 +97,12 @@ const char* to_string(Law law) {
 }
 
 Law parse_law(const std::string& text) {
-  if (text == "paper_los") return Law::PaperLos;
-  if (text == "tangent_los") return Law::TangentLos;
+  if (text == "paper_los") {
+    return Law::PaperLos;
+  }
+  if (text == "tangent_los") {
+    return Law::TangentLos;
+  }
   throw MissionError("law '" + text + "' is not paper_los or tangent_los");
 }
 
@@ -102,9 +114,15 @@ std::vector<Waypoint> arc_waypoints(double cx_m, double cy_m, double radius_m,
       !std::isfinite(max_step_rad) || !std::isfinite(speed_m_s)) {
     throw MissionError("arc: non-finite input");
   }
-  if (!(radius_m > 0)) throw MissionError("arc: radius_m must be > 0");
-  if (!(max_step_rad > 0)) throw MissionError("arc: max_step_rad must be > 0");
-  if (sweep_rad == 0) throw MissionError("arc: zero sweep");
+  if (!(radius_m > 0)) {
+    throw MissionError("arc: radius_m must be > 0");
+  }
+  if (!(max_step_rad > 0)) {
+    throw MissionError("arc: max_step_rad must be > 0");
+  }
+  if (sweep_rad == 0) {
+    throw MissionError("arc: zero sweep");
+  }
   // Round up, less a little, so a sweep that is an exact multiple of the step (360/10) is not
   // split one finer by rounding error.
   const int n = std::max(1, static_cast<int>(std::ceil(std::abs(sweep_rad) / max_step_rad - 1e-9)));

@@ -17,28 +17,41 @@ class Reader {
   [[noreturn]] void fail(const YAML::Node& at, const std::string& why) const {
     const auto mark = at.Mark();
     std::string where = source_;
-    if (mark.line >= 0) where += ":" + std::to_string(mark.line + 1);
+    if (mark.line >= 0) {
+      where += ":" + std::to_string(mark.line + 1);
+    }
     throw MissionError(where + ": " + why);
   }
 
   /// Rejects keys not in `allowed` and repeated keys (yaml-cpp silently keeps one of them).
   void check_keys(const YAML::Node& map, const std::string& what,
                   const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) fail(map, what + " must be a mapping");
+    if (!map.IsMap()) {
+      fail(map, what + " must be a mapping");
+    }
     std::set<std::string> seen;
     for (const auto& kv : map) {
       const auto key = kv.first.as<std::string>();
       if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, "unknown key '" + key + "' in " + what + " (allowed: " + list + ")");
+        std::ostringstream why;
+        why << "unknown key '" << key << "' in " << what << " (allowed:";
+        for (const auto& a : allowed) {
+          why << (a == *allowed.begin() ? " " : ", ") << a;
+        }
+        fail(kv.first, why.str() + ")");
       }
-      if (!seen.insert(key).second) fail(kv.first, "key '" + key + "' repeated in " + what);
+      if (!seen.insert(key).second) {
+        std::ostringstream why;
+        why << "key '" << key << "' repeated in " << what;
+        fail(kv.first, why.str());
+      }
     }
   }
 
   double number(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) fail(n, what + " must be a number");
+    if (!n.IsScalar()) {
+      fail(n, what + " must be a number");
+    }
     try {
       return n.as<double>();  // ".nan" and ".inf" parse; validate_mission rejects them
     } catch (const YAML::Exception&) {
@@ -47,7 +60,9 @@ class Reader {
   }
 
   std::string text(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) fail(n, what + " must be a string");
+    if (!n.IsScalar()) {
+      fail(n, what + " must be a string");
+    }
     return n.Scalar();
   }
 
@@ -56,11 +71,15 @@ class Reader {
                {"id", "description", "law", "los_k", "vehicle_length_m", "accept_radius_m",
                 "link_loss", "start", "waypoints"});
     for (const char* key : {"id", "los_k", "vehicle_length_m", "waypoints"}) {
-      if (!root[key]) fail(root, std::string("missing required key '") + key + "'");
+      if (!root[key]) {
+        fail(root, std::string("missing required key '") + key + "'");
+      }
     }
     Mission m;
     m.id = text(root["id"], "id");
-    if (root["description"]) m.description = text(root["description"], "description");
+    if (root["description"]) {
+      m.description = text(root["description"], "description");
+    }
     if (root["law"]) {
       try {
         m.law = parse_law(text(root["law"], "law"));
@@ -85,22 +104,30 @@ class Reader {
           fail(ll["policy"], "link_loss.policy '" + p + "' is not stop or continue");
         }
       }
-      if (ll["timeout_s"]) m.link_loss_timeout_s = number(ll["timeout_s"], "link_loss.timeout_s");
+      if (ll["timeout_s"]) {
+        m.link_loss_timeout_s = number(ll["timeout_s"], "link_loss.timeout_s");
+      }
     }
     if (const auto st = root["start"]) {
       check_keys(st, "start", {"x_m", "y_m", "yaw_rad"});
       for (const char* key : {"x_m", "y_m", "yaw_rad"}) {
-        if (!st[key]) fail(st, std::string("start: missing '") + key + "'");
+        if (!st[key]) {
+          fail(st, std::string("start: missing '") + key + "'");
+        }
       }
       m.start = Pose2{number(st["x_m"], "start.x_m"), number(st["y_m"], "start.y_m"),
                       number(st["yaw_rad"], "start.yaw_rad")};
     }
     const auto wps = root["waypoints"];
-    if (!wps.IsSequence()) fail(wps, "waypoints must be a list of [x_m, y_m, speed_m_s]");
+    if (!wps.IsSequence()) {
+      fail(wps, "waypoints must be a list of [x_m, y_m, speed_m_s]");
+    }
     for (std::size_t i = 0; i < wps.size(); ++i) {
       const auto w = wps[i];
       const std::string what = "waypoint " + std::to_string(i);
-      if (!w.IsSequence() || w.size() != 3) fail(w, what + ": expected [x_m, y_m, speed_m_s]");
+      if (!w.IsSequence() || w.size() != 3) {
+        fail(w, what + ": expected [x_m, y_m, speed_m_s]");
+      }
       m.waypoints.push_back({number(w[0], what + " x_m"), number(w[1], what + " y_m"),
                              number(w[2], what + " speed_m_s")});
     }
@@ -125,7 +152,9 @@ Mission parse_mission_yaml(const std::string& text, const std::string& source_na
   } catch (const YAML::Exception& e) {
     throw MissionError(source_name + ": not valid YAML: " + e.what());
   }
-  if (!root.IsMap()) throw MissionError(source_name + ": a mission must be a YAML mapping");
+  if (!root.IsMap()) {
+    throw MissionError(source_name + ": a mission must be a YAML mapping");
+  }
   try {
     return Reader(source_name).mission(root);
   } catch (const YAML::Exception& e) {  // e.g. a key that is not a scalar
@@ -135,7 +164,9 @@ Mission parse_mission_yaml(const std::string& text, const std::string& source_na
 
 Mission load_mission_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw MissionError(path + ": cannot open the mission file");
+  if (!in) {
+    throw MissionError(path + ": cannot open the mission file");
+  }
   std::ostringstream s;
   s << in.rdbuf();
   return parse_mission_yaml(s.str(), path);
@@ -146,7 +177,9 @@ std::string to_yaml(const Mission& m) {
   e.SetDoublePrecision(17);  // exact round trip of every double
   e << YAML::BeginMap;
   e << YAML::Key << "id" << YAML::Value << m.id;
-  if (!m.description.empty()) e << YAML::Key << "description" << YAML::Value << m.description;
+  if (!m.description.empty()) {
+    e << YAML::Key << "description" << YAML::Value << m.description;
+  }
   e << YAML::Key << "law" << YAML::Value << to_string(m.law);
   e << YAML::Key << "los_k" << YAML::Value << m.los_k;
   e << YAML::Key << "vehicle_length_m" << YAML::Value << m.vehicle_length_m;

@@ -19,21 +19,29 @@ void require_finite(double a, double b, const char* what) {
 }  // namespace
 
 double wrap_angle_rad(double a_rad) {
-  if (!std::isfinite(a_rad)) throw std::invalid_argument("wrap_angle_rad: non-finite angle");
+  if (!std::isfinite(a_rad)) {
+    throw std::invalid_argument("wrap_angle_rad: non-finite angle");
+  }
   double a = std::remainder(a_rad, 2 * kPi);  // [-pi, pi]
-  if (a <= -kPi) a += 2 * kPi;
+  if (a <= -kPi) {
+    a += 2 * kPi;
+  }
   return a;
 }
 
 Path::Path(std::vector<Waypoint> waypoints) : wp_(std::move(waypoints)) {
-  if (wp_.size() < 2) throw MissionError("path: needs at least two way points");
+  if (wp_.size() < 2) {
+    throw MissionError("path: needs at least two way points");
+  }
   cum_.push_back(0.0);
   for (std::size_t i = 0; i < wp_.size(); ++i) {
     if (!std::isfinite(wp_[i].x_m) || !std::isfinite(wp_[i].y_m) ||
         !std::isfinite(wp_[i].speed_m_s)) {
       throw MissionError("path: waypoint " + std::to_string(i) + ": not finite");
     }
-    if (i == 0) continue;
+    if (i == 0) {
+      continue;
+    }
     const double dx = wp_[i].x_m - wp_[i - 1].x_m;
     const double dy = wp_[i].y_m - wp_[i - 1].y_m;
     const double d = std::hypot(dx, dy);
@@ -73,7 +81,9 @@ double Path::along_track_m(const SegmentProjection& p) const {
 }
 
 std::size_t Path::segment_at(double s_m) const {
-  if (!std::isfinite(s_m)) throw std::invalid_argument("path: non-finite along-track distance");
+  if (!std::isfinite(s_m)) {
+    throw std::invalid_argument("path: non-finite along-track distance");
+  }
   // First way point strictly beyond s; the segment starts one before it.
   const auto it = std::upper_bound(cum_.begin(), cum_.end(), s_m);
   const auto i = static_cast<std::size_t>(std::distance(cum_.begin(), it));
@@ -96,10 +106,14 @@ double Path::tangent_heading_rad(double s_m, double blend_m) const {
   // The corner nearer to s: way point n (between segments n-1 and n) or n+1 (n and n+1).
   const bool near_start = s_m - cum_[n] < cum_[n + 1] - s_m;
   const std::size_t i = near_start ? n : n + 1;
-  if (i == 0 || i + 1 >= wp_.size()) return heading_[n];  // end points have no corner
+  if (i == 0 || i + 1 >= wp_.size()) {
+    return heading_[n];  // end points have no corner
+  }
   const double h = std::min({blend_m / 2, len_[i - 1] / 2, len_[i] / 2});
   const double ds = s_m - cum_[i];
-  if (h <= 0 || std::abs(ds) >= h) return heading_[n];
+  if (h <= 0 || std::abs(ds) >= h) {
+    return heading_[n];
+  }
   const double turn = wrap_angle_rad(heading_[i] - heading_[i - 1]);
   return wrap_angle_rad(heading_[i - 1] + turn * (ds + h) / (2 * h));
 }

@@ -26,13 +26,13 @@ struct Point2 {
 
 /// The projection of a point on one segment (Eq. 7-10).
 struct SegmentProjection {
-  std::size_t segment = 0;  ///< n: the segment from way point n to n+1
-  double u = 0;             ///< Eq. 7, unclamped: < 0 before way point n, > 1 past way point n+1
-  double u_clamped = 0;     ///< u limited to [0, 1]
-  Point2 on_line;           ///< Eq. 8-9 with u: the foot of the perpendicular on the line
-  Point2 on_segment;        ///< Eq. 8-9 with u_clamped: the nearest point of the segment
-  double speed_m_s = 0;     ///< Eq. 10 with u_clamped (no extrapolation past the way points)
-  double cross_track_m = 0; ///< signed distance from the line, positive left of the direction
+  std::size_t segment = 0;   ///< n: the segment from way point n to n+1
+  double u = 0;              ///< Eq. 7, unclamped: < 0 before way point n, > 1 past way point n+1
+  double u_clamped = 0;      ///< u limited to [0, 1]
+  Point2 on_line;            ///< Eq. 8-9 with u: the foot of the perpendicular on the line
+  Point2 on_segment;         ///< Eq. 8-9 with u_clamped: the nearest point of the segment
+  double speed_m_s = 0;      ///< Eq. 10 with u_clamped (no extrapolation past the way points)
+  double cross_track_m = 0;  ///< signed distance from the line, positive left of the direction
 };
 
 /// The nearest point of the whole polyline.

@@ -12,7 +12,9 @@ void require_finite(double v, const char* what) {
   if (!std::isfinite(v)) throw std::invalid_argument(std::string(what) + " is not finite");
 }
 
-double half_load(double vehicle_load_n) { return 0.5 * vehicle_load_n; }
+double half_load(double vehicle_load_n) {
+  return 0.5 * vehicle_load_n;
+}
 
 }  // namespace
 

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
                                   ->check(CLI::IsMember({"arm", "disarm", "start", "pause", "resume", "abort"}));
                               monitor = app.add_subcommand("monitor", "print vehicle state until Ctrl-C");
                               app.require_subcommand(0, 1);
+                              for (auto* sc : {run, upload, cmd, monitor}) sc->fallthrough();
                             }};
   tp::guidance::Mission mission;
   int rc = 0;

@@ -41,8 +41,8 @@ OpenLoopSchedule::OpenLoopSchedule(std::vector<DrivePoint> points, std::string d
       throw ScheduleError(at + ": |speed| above 1000 rad/s (a unit mistake?)");
     }
     if (k > 0 && !(p.t_s > points_[k - 1].t_s)) {
-      throw ScheduleError(at + ": t_s does not increase (" + std::to_string(p.t_s) +
-                          " after " + std::to_string(points_[k - 1].t_s) + ")");
+      throw ScheduleError(at + ": t_s does not increase (" + std::to_string(p.t_s) + " after " +
+                          std::to_string(points_[k - 1].t_s) + ")");
     }
   }
 }
@@ -72,8 +72,8 @@ OpenLoopSchedule OpenLoopSchedule::from_yaml(const YAML::Node& root, const std::
         throw ScheduleError(at + ": unknown key '" + key + "'");
       }
     }
-    out.push_back({number(p, "t_s", at), number(p, "left_rad_s", at),
-                   number(p, "right_rad_s", at)});
+    out.push_back(
+        {number(p, "t_s", at), number(p, "left_rad_s", at), number(p, "right_rad_s", at)});
   }
   try {
     return OpenLoopSchedule(std::move(out), description);
@@ -94,10 +94,10 @@ OpenLoopSchedule OpenLoopSchedule::load_file(const std::string& path) {
 
 DrivePoint OpenLoopSchedule::at(double t_s) const {
   if (!std::isfinite(t_s)) throw std::invalid_argument("OpenLoopSchedule::at: t_s not finite");
-  if (t_s <= points_.front().t_s) return {t_s, points_.front().left_rad_s,
-                                          points_.front().right_rad_s};
-  if (t_s >= points_.back().t_s) return {t_s, points_.back().left_rad_s,
-                                         points_.back().right_rad_s};
+  if (t_s <= points_.front().t_s)
+    return {t_s, points_.front().left_rad_s, points_.front().right_rad_s};
+  if (t_s >= points_.back().t_s)
+    return {t_s, points_.back().left_rad_s, points_.back().right_rad_s};
   const auto hi = std::upper_bound(points_.begin(), points_.end(), t_s,
                                    [](double t, const DrivePoint& p) { return t < p.t_s; });
   const auto lo = hi - 1;

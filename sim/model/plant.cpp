@@ -83,8 +83,8 @@ Plant::Eval Plant::evaluate(double vx, double vy, double r, double wl, double wr
   }
 
   const auto& h = p_.hose;
-  const double dir = h.direction_rad +
-                     h.sway_amplitude_rad * std::sin(2.0 * kPi * t_s / h.sway_period_s);
+  const double dir =
+      h.direction_rad + h.sway_amplitude_rad * std::sin(2.0 * kPi * t_s / h.sway_period_s);
   e.hx = h.force_n * std::cos(dir);
   e.hy = h.force_n * std::sin(dir);
   const double c = std::cos(yaw), sn = std::sin(yaw);
@@ -94,8 +94,8 @@ Plant::Eval Plant::evaluate(double vx, double vy, double r, double wl, double wr
   const double m = v.mass_kg;
   e.ax = (e.fl + e.fr + e.rl + e.rr + hbx) / m + vy * r;
   e.ay = (e.lat_f + hby) / m - vx * r;
-  e.alpha = (b * (e.fr + e.rr) - b * (e.fl + e.rl) + e.lat_m + h.attach_x_m * hby) /
-            v.inertia_kg_m2;
+  e.alpha =
+      (b * (e.fr + e.rr) - b * (e.fl + e.rl) + e.lat_m + h.attach_x_m * hby) / v.inertia_kg_m2;
   return e;
 }
 
@@ -154,8 +154,7 @@ void Plant::fill_outputs(const Eval& e) {
   s_.lateral_moment_n_m = e.lat_m;
   s_.hose_fx_n = e.hx;
   s_.hose_fy_n = e.hy;
-  s_.turn_centre_x_m =
-      std::abs(s_.yaw_rate_rad_s) < 1e-6 ? 0.0 : -s_.vy_m_s / s_.yaw_rate_rad_s;
+  s_.turn_centre_x_m = std::abs(s_.yaw_rate_rad_s) < 1e-6 ? 0.0 : -s_.vy_m_s / s_.yaw_rate_rad_s;
 }
 
 }  // namespace tp::sim

@@ -23,20 +23,20 @@
 namespace tp::sim {
 
 struct PlantState {
-  double time_s = 0;           ///< time since reset [s]
-  double x_m = 0, y_m = 0;     ///< mass centre, world frame [m]
-  double yaw_rad = 0;          ///< heading, world frame, CCW from +x, wrapped to (-pi, pi]
-  double vx_m_s = 0;           ///< forward velocity of the mass centre, body frame [m/s]
-  double vy_m_s = 0;           ///< leftward velocity of the mass centre, body frame [m/s]
-  double yaw_rate_rad_s = 0;   ///< [rad/s], CCW positive
-  double left_rad_s = 0, right_rad_s = 0;          ///< sprocket speeds [rad/s]
-  double left_cmd_rad_s = 0, right_cmd_rad_s = 0;  ///< commands in force (after NaN/limit/enable)
-  double left_angle_rad = 0, right_angle_rad = 0;  ///< cumulative sprocket angles [rad]
-  double slip_left = 0, slip_right = 0;            ///< Eq. 4-5 (regularised) [-]
-  double traction_left_n = 0, traction_right_n = 0;    ///< Wong thrust, body +x [N]
+  double time_s = 0;          ///< time since reset [s]
+  double x_m = 0, y_m = 0;    ///< mass centre, world frame [m]
+  double yaw_rad = 0;         ///< heading, world frame, CCW from +x, wrapped to (-pi, pi]
+  double vx_m_s = 0;          ///< forward velocity of the mass centre, body frame [m/s]
+  double vy_m_s = 0;          ///< leftward velocity of the mass centre, body frame [m/s]
+  double yaw_rate_rad_s = 0;  ///< [rad/s], CCW positive
+  double left_rad_s = 0, right_rad_s = 0;            ///< sprocket speeds [rad/s]
+  double left_cmd_rad_s = 0, right_cmd_rad_s = 0;    ///< commands in force (after NaN/limit/enable)
+  double left_angle_rad = 0, right_angle_rad = 0;    ///< cumulative sprocket angles [rad]
+  double slip_left = 0, slip_right = 0;              ///< Eq. 4-5 (regularised) [-]
+  double traction_left_n = 0, traction_right_n = 0;  ///< Wong thrust, body +x [N]
   double resistance_left_n = 0, resistance_right_n = 0;  ///< motion resistance, body +x [N]
-  double lateral_force_n = 0;     ///< sum of lateral contact forces, body +y [N]
-  double lateral_moment_n_m = 0;  ///< their yaw moment about the mass centre [N m]
+  double lateral_force_n = 0;           ///< sum of lateral contact forces, body +y [N]
+  double lateral_moment_n_m = 0;        ///< their yaw moment about the mass centre [N m]
   double hose_fx_n = 0, hose_fy_n = 0;  ///< riser/hose pull, world frame [N]
   /// d: body-x coordinate of the instantaneous rotation centre (where the lateral velocity is
   /// zero), -vy / r; 0 when |r| < 1e-6 rad/s (no rotation, no centre).
@@ -70,8 +70,7 @@ class Plant {
     double ax, ay, alpha;  // body-frame accelerations [m/s^2], [rad/s^2]
     double slip_l, slip_r, fl, fr, rl, rr, lat_f, lat_m, hx, hy;
   };
-  Eval evaluate(double vx, double vy, double r, double wl, double wr, double yaw,
-                double t_s) const;
+  Eval evaluate(double vx, double vy, double r, double wl, double wr, double yaw, double t_s) const;
   void motor_step(double& w, double cmd, double dt_s) const;
   void fill_outputs(const Eval& e);
 

@@ -15,9 +15,9 @@ namespace tp::sim {
 /// A BLDC drive in speed control: the sprocket follows its command as a first-order lag, limited
 /// in speed and acceleration. Load does not slow it (the drives have torque to spare at 0.1 m/s).
 struct MotorParams {
-  double time_constant_s = 0.05;     ///< first-order lag of the speed loop [s]
-  double max_speed_rad_s = 6.0;      ///< |sprocket speed| limit [rad/s] (0.3 m/s at r = 0.05 m)
-  double max_accel_rad_s2 = 5.0;     ///< |sprocket acceleration| limit [rad/s^2]
+  double time_constant_s = 0.05;  ///< first-order lag of the speed loop [s]
+  double max_speed_rad_s = 6.0;   ///< |sprocket speed| limit [rad/s] (0.3 m/s at r = 0.05 m)
+  double max_accel_rad_s2 = 5.0;  ///< |sprocket acceleration| limit [rad/s^2]
 
   void declare(tp::params::Registry& r, const std::string& prefix = "motor.");
   void validate() const;
@@ -26,11 +26,11 @@ struct MotorParams {
 /// The riser/hose pull: a horizontal force of fixed magnitude applied at a point on the body x
 /// axis, its direction fixed in the world frame and optionally swaying slowly (sinusoid).
 struct HoseParams {
-  double force_n = 0.0;               ///< magnitude; 0 = no hose (the paper's in-air test bed)
+  double force_n = 0.0;  ///< magnitude; 0 = no hose (the paper's in-air test bed)
   double direction_rad = 1.5707963267948966;  ///< world-frame direction of the pull (+y)
-  double attach_x_m = -0.3;           ///< attach point on the body x axis (behind the centre)
-  double sway_amplitude_rad = 0.0;    ///< amplitude of the slow sway of the direction
-  double sway_period_s = 600.0;       ///< period of that sway
+  double attach_x_m = -0.3;         ///< attach point on the body x axis (behind the centre)
+  double sway_amplitude_rad = 0.0;  ///< amplitude of the slow sway of the direction
+  double sway_period_s = 600.0;     ///< period of that sway
 
   void declare(tp::params::Registry& r, const std::string& prefix = "hose.");
   void validate() const;

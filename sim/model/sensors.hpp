@@ -26,8 +26,8 @@ struct SensorParams {
   double gyro_bias_rad_s = 5e-4;              ///< constant bias
   double gyro_bias_walk_rad_s_sqrt_s = 1e-5;  ///< bias random walk density
   double fix_rate_hz = 10.0;
-  double fix_latency_s = 0.1;           ///< capture to availability
-  double fix_position_std_m = 0.01;     ///< per axis
+  double fix_latency_s = 0.1;        ///< capture to availability
+  double fix_position_std_m = 0.01;  ///< per axis
   double fix_yaw_std_rad = 0.02;
   double fix_dropout_probability = 0.0;  ///< each fix is lost independently with this chance
   double fix_dropout_start_s = 0.0;      ///< a window of lost fixes, on the stamp clock

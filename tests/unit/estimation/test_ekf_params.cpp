@@ -7,7 +7,9 @@
 
 namespace te = tp::estimation;
 
-TEST(EkfParams, DefaultsValidate) { EXPECT_NO_THROW(te::EkfParams{}.validate()); }
+TEST(EkfParams, DefaultsValidate) {
+  EXPECT_NO_THROW(te::EkfParams{}.validate());
+}
 
 TEST(EkfParams, DeclaresEveryMemberUnderThePrefix) {
   te::EkfParams p;
@@ -17,7 +19,7 @@ TEST(EkfParams, DeclaresEveryMemberUnderThePrefix) {
   EXPECT_TRUE(r.has("fusion.gate_probability"));
   EXPECT_TRUE(r.has("fusion.estimate_slips"));
   EXPECT_TRUE(r.has("fusion.history_s"));
-  EXPECT_EQ(r.names().size(), 23u);
+  EXPECT_EQ(r.names().size(), 24u);
   r.set("fusion.history_s", "3.5");
   EXPECT_DOUBLE_EQ(p.history_s, 3.5);
   EXPECT_THROW(r.set("fusion.gate_probability", "0.1"), tp::params::ParamError);  // below 0.5

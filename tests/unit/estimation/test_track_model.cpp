@@ -156,12 +156,12 @@ TEST(TrackModel, PoseUpdateClampsSlips) {
 }
 
 TEST(TrackModel, GyroUpdateStandingStillObservesTheBias) {
-  te::EkfParams p;  // gyro noise 0.002 rad/s -> R = 4e-6
+  te::EkfParams p;
   StateVector x = state(0, 0, 0, 0.1, 0.1, 0);
   StateMatrix P = StateMatrix::Zero();
   P(te::kGyroBias, te::kGyroBias) = 1e-4;
   P(te::kSlipLeft, te::kSlipLeft) = P(te::kSlipRight, te::kSlipRight) = 0.04;
-  const double nu = te::gyro_update(x, P, 0.01, 0, 0, vehicle(), p);
+  const double nu = te::gyro_update(x, P, 0.01, 0, 0, 4e-6, vehicle(), p);
   EXPECT_DOUBLE_EQ(nu, 0.01);
   EXPECT_NEAR(x(te::kGyroBias), 0.01 * 1e-4 / 1.04e-4, 1e-12);
   EXPECT_NEAR(P(te::kGyroBias, te::kGyroBias), 1e-4 * 4e-6 / 1.04e-4, 1e-15);
@@ -175,12 +175,25 @@ TEST(TrackModel, GyroUpdateDrivingObservesTheSlipDifference) {
   StateVector x = state(0, 0, 0, 0.1, 0.1, 0);
   StateMatrix P = StateMatrix::Zero();
   P(te::kSlipLeft, te::kSlipLeft) = P(te::kSlipRight, te::kSlipRight) = 0.04;
-  te::gyro_update(x, P, 0.01, 2, 2, vehicle(), p);
+  te::gyro_update(x, P, 0.01, 2, 2, 4e-6, vehicle(), p);
   // H = [r wl/2b, -r wr/2b] = [0.1818, -0.1818]; S = 2*0.04*0.03306 + 4e-6.
   const double h = 0.1 / 0.55, S = 2 * 0.04 * h * h + 4e-6;
   EXPECT_NEAR(x(te::kSlipLeft), 0.1 + 0.04 * h / S * 0.01, 1e-12);
   EXPECT_NEAR(x(te::kSlipRight), 0.1 - 0.04 * h / S * 0.01, 1e-12);
   EXPECT_GT(P(te::kSlipLeft, te::kSlipRight), 0.0);  // the sum stays unknown: correlated
+}
+
+TEST(TrackModel, GyroVarianceHandComputed) {
+  te::EkfParams p;
+  p.gyro_noise_std_rad_s = 0.002;
+  p.track_speed_noise_density = 0.02;
+  const StateVector x = state(0, 0, 0, 0.1, 0.2);
+  // Gyro: 0.002^2 / 10 = 4e-7. Sprocket mean over 0.1 s: 0.02^2 / 0.1 = 4e-3 (rad/s)^2, through
+  // (r / 2b)^2 ((1 - 0.1)^2 + (1 - 0.2)^2) = (0.05 / 0.55)^2 * 1.45.
+  const double k2 = std::pow(0.05 / 0.55, 2);
+  EXPECT_NEAR(te::gyro_variance(x, 10, 0.1, vehicle(), p), 4e-7 + 4e-3 * k2 * 1.45, 1e-15);
+  EXPECT_NEAR(te::gyro_variance(x, 1, 0.0, vehicle(), p), 4e-6, 1e-18);  // no window: gyro only
+  EXPECT_NEAR(te::gyro_variance(x, 0, 0.0, vehicle(), p), 4e-6, 1e-18);  // never divides by 0
 }
 
 TEST(TrackModel, CovarianceCapKeepsCorrelation) {

@@ -1,0 +1,153 @@
+// tp-control: the paper's track-speed controller (Eq. 12-25) between guidance and motor I/O.
+// Each step: take the newest navigation state and guidance reference, check both are fresh and
+// active, run the controller, publish the sprocket speed command and health.
+#include <cmath>
+
+#include "bus/service.hpp"
+#include "bus/topics.hpp"
+#include "control/control_presets.hpp"
+#include "control/track_speed_controller.hpp"
+#include "vehicle/vehicle_params.hpp"
+
+namespace {
+
+struct ControlServiceParams {
+  tp::vehicle::VehicleParams vehicle;
+  tp::control::ControllerParams controller;
+  std::string preset = "trackpilot";
+  std::string slip_curve_file = "slip_curve_paper.yaml";
+  double rate_hz = 20.0;
+  double nav_timeout_s = 0.5;
+  double reference_timeout_s = 0.5;
+  tp::control::ControlGains declared_gains;
+
+  void declare(tp::params::Registry& r) {
+    vehicle.declare(r, "vehicle.");
+    controller.declare(r, "control.");
+    declared_gains = controller.gains;
+    std::vector<std::string> presets = tp::control::preset_names();
+    presets.push_back("custom");
+    r.add("control.preset", &preset, "gain set: a named preset, or custom (the control.gains.* values)",
+          presets)
+        .add("control.slip_curve_file", &slip_curve_file,
+             "net force vs slip curve (YAML or CSV), relative to the config file")
+        .add("control.rate_hz", &rate_hz, "Hz", 1, 500, "control loop rate")
+        .add("control.nav_timeout_s", &nav_timeout_s, "s", 0.01, 10,
+             "navigation older than this stops the tracks")
+        .add("control.reference_timeout_s", &reference_timeout_s, "s", 0.01, 10,
+             "a guidance reference older than this stops the tracks");
+  }
+  void validate() {
+    vehicle.validate();
+    if (preset != "custom") {
+      const auto& g = controller.gains;
+      const auto& d = declared_gains;
+      tp::params::require(g.k_v_p == d.k_v_p && g.k_v_i == d.k_v_i && g.k_psi_d == d.k_psi_d &&
+                              g.k_psi_p == d.k_psi_p && g.k_psi == d.k_psi,
+                          "control: gains are set one by one but control.preset is '" + preset +
+                              "', which would replace them; set control.preset: custom");
+      tp::control::apply_preset(preset, controller);
+    }
+    controller.validate();
+  }
+};
+
+class ControlNode {
+ public:
+  ControlNode(tp::bus::ServiceContext& ctx, const ControlServiceParams& p)
+      : ctx_(ctx), p_(p),
+        controller_(p.controller, p.vehicle,
+                    tp::control::SlipCurve::load(tp::bus::resolve_config_path(p.slip_curve_file))),
+        health_(ctx.bus, ctx.service) {
+    nav_r_ = ctx.bus.reader<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState, false);
+    ref_r_ = ctx.bus.reader<tp::msg::GuidanceReference>(tp::bus::topic::kGuidanceReference,
+                                                        tp::bus::qos::kState, false);
+    cmd_w_ = ctx.bus.writer<tp::msg::TrackSpeedCommand>(tp::bus::topic::kTrackSpeedCommand,
+                                                        tp::bus::qos::kCommands);
+  }
+
+  void run() {
+    tp::bus::run_periodic(ctx_.clock, tp::time::from_seconds(1.0 / p_.rate_hz), ctx_.stop,
+                          [&](tp::time::Nanos now) { step(now); });
+  }
+
+ private:
+  void step(tp::time::Nanos now) {
+    const double dt = last_ < 0 ? 1.0 / p_.rate_hz : tp::time::to_seconds(now - last_);
+    last_ = now;
+    for (auto& n : nav_r_->take()) {
+      if (n.vehicle_id().to_string() == ctx_.bus.vehicle_id()) nav_ = n;
+    }
+    for (auto& r : ref_r_->take()) {
+      if (r.vehicle_id().to_string() == ctx_.bus.vehicle_id()) ref_ = r;
+    }
+    std::string why_not;
+    if (!nav_ || !nav_->valid()) {
+      why_not = "no valid navigation";
+    } else if (tp::bus::age_s(now, nav_->hdr().stamp_ns()) > p_.nav_timeout_s) {
+      why_not = "navigation stale";
+    } else if (!ref_ || tp::bus::age_s(now, ref_->hdr().stamp_ns()) > p_.reference_timeout_s) {
+      why_not = "no fresh guidance reference";
+    } else if (!ref_->active()) {
+      why_not = "idle";
+    }
+    tp::msg::TrackSpeedCommand cmd;
+    cmd.active(false);
+    if (why_not.empty()) {
+      tp::control::ControlInputs in;
+      in.v_d_m_s = ref_->speed_m_s();
+      in.psi_d_rad = ref_->heading_rad();
+      in.psi_rate_d_rad_s = ref_->heading_rate_rad_s();
+      in.v_m_s = nav_->speed_m_s();
+      in.psi_rad = nav_->pose().yaw_rad();
+      in.yaw_rate_rad_s = nav_->yaw_rate_rad_s();
+      const auto out = controller_.update(in, dt > 0 ? dt : 1.0 / p_.rate_hz);
+      if (out.valid) {
+        cmd.active(true);
+        cmd.left_rad_s(out.left_rad_s);
+        cmd.right_rad_s(out.right_rad_s);
+        cmd.slip_left(out.slip_left_d);
+        cmd.slip_right(out.slip_right_d);
+        health_.set(out.saturated ? tp::msg::HEALTH_WARN : tp::msg::HEALTH_OK,
+                    out.saturated ? "controller saturated" : "");
+      } else {
+        why_not = "controller refused input: " + out.reason;
+      }
+    }
+    if (!cmd.active()) {
+      controller_.reset();
+      const bool problem = why_not != "idle";
+      health_.set(problem && was_active_ ? tp::msg::HEALTH_WARN : tp::msg::HEALTH_OK,
+                  problem ? why_not : "");
+    }
+    was_active_ = cmd.active() || (was_active_ && why_not != "idle");
+    cmd_w_->publish(cmd, now);
+    health_.step(now);
+  }
+
+  tp::bus::ServiceContext& ctx_;
+  ControlServiceParams p_;
+  tp::control::TrackSpeedController controller_;
+  tp::bus::HealthReporter health_;
+  std::unique_ptr<tp::bus::Reader<tp::msg::NavState>> nav_r_;
+  std::unique_ptr<tp::bus::Reader<tp::msg::GuidanceReference>> ref_r_;
+  std::unique_ptr<tp::bus::Writer<tp::msg::TrackSpeedCommand>> cmd_w_;
+  std::optional<tp::msg::NavState> nav_;
+  std::optional<tp::msg::GuidanceReference> ref_;
+  tp::time::Nanos last_ = -1;
+  bool was_active_ = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ControlServiceParams p;
+  tp::params::Registry reg;
+  p.declare(reg);
+  tp::bus::ServiceSpec spec{"control", "trackpilot track-speed controller (Eq. 12-25)",
+                            [&] { p.validate(); }, {}};
+  return tp::bus::run_service(argc, argv, spec, reg, [&](tp::bus::ServiceContext& ctx) {
+    ControlNode node(ctx, p);
+    node.run();
+  });
+}

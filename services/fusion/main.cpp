@@ -1,0 +1,147 @@
+// tp-fusion: the odometry-fusion EKF (track encoders + rate gyro + absolute pose fixes).
+// Each step: take every encoder, gyro and fix sample since the last step, feed them to the
+// filter in stamp order (late fixes are replayed inside the filter), publish the state
+// predicted to now and health.
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <variant>
+
+#include "bus/service.hpp"
+#include "bus/topics.hpp"
+#include "estimation/track_ekf.hpp"
+#include "vehicle/vehicle_params.hpp"
+
+namespace {
+
+struct FusionServiceParams {
+  tp::vehicle::VehicleParams vehicle;
+  tp::estimation::EkfParams ekf;
+  double rate_hz = 50.0;
+  double fix_warn_s = 5.0;
+
+  void declare(tp::params::Registry& r) {
+    vehicle.declare(r, "vehicle.");
+    ekf.declare(r, "fusion.");
+    r.add("fusion.rate_hz", &rate_hz, "Hz", 1, 1000, "state publication rate")
+        .add("fusion.fix_warn_s", &fix_warn_s, "s", 0.1, 3600,
+             "warn when no fix was accepted for this long");
+  }
+  void validate() const {
+    vehicle.validate();
+    ekf.validate();
+  }
+};
+
+class FusionNode {
+ public:
+  FusionNode(tp::bus::ServiceContext& ctx, const FusionServiceParams& p)
+      : ctx_(ctx), p_(p), ekf_(p.vehicle, p.ekf), health_(ctx.bus, ctx.service) {
+    auto& b = ctx.bus;
+    odo_r_ = b.reader<tp::msg::TrackOdometry>(tp::bus::topic::kTrackOdometry, tp::bus::qos::kSensors, false);
+    gyro_r_ = b.reader<tp::msg::YawRate>(tp::bus::topic::kYawRate, tp::bus::qos::kSensors, false);
+    fix_r_ = b.reader<tp::msg::PoseFix>(tp::bus::topic::kPoseFix, tp::bus::qos::kSensors, false);
+    nav_w_ = b.writer<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState);
+    health_.set(tp::msg::HEALTH_STARTING, "waiting for the first pose fix");
+  }
+
+  void run() {
+    tp::bus::run_periodic(ctx_.clock, tp::time::from_seconds(1.0 / p_.rate_hz), ctx_.stop,
+                          [&](tp::time::Nanos now) { step(now); });
+  }
+
+ private:
+  using Sample = std::variant<tp::msg::TrackOdometry, tp::msg::YawRate, tp::msg::PoseFix>;
+
+  static tp::time::Nanos stamp_of(const Sample& s) {
+    return std::visit([](const auto& m) { return m.hdr().stamp_ns(); }, s);
+  }
+
+  void step(tp::time::Nanos now) {
+    std::vector<Sample> in;
+    const std::string me = ctx_.bus.vehicle_id();
+    for (auto& m : odo_r_->take()) if (m.vehicle_id().to_string() == me) in.emplace_back(m);
+    for (auto& m : gyro_r_->take()) if (m.vehicle_id().to_string() == me) in.emplace_back(m);
+    for (auto& m : fix_r_->take()) if (m.vehicle_id().to_string() == me) in.emplace_back(m);
+    std::stable_sort(in.begin(), in.end(),
+                     [](const Sample& a, const Sample& b) { return stamp_of(a) < stamp_of(b); });
+    std::string problem;
+    for (const auto& s : in) {
+      if (const auto* o = std::get_if<tp::msg::TrackOdometry>(&s)) {
+        ekf_.on_tracks(o->hdr().stamp_ns(), o->left_rad_s(), o->right_rad_s());
+      } else if (const auto* g = std::get_if<tp::msg::YawRate>(&s)) {
+        if (ekf_.on_gyro(g->hdr().stamp_ns(), g->rate_rad_s()) == tp::estimation::InputStatus::Accepted) {
+          last_gyro_ = g->rate_rad_s();
+          last_gyro_stamp_ = g->hdr().stamp_ns();
+        }
+      } else if (const auto* f = std::get_if<tp::msg::PoseFix>(&s)) {
+        std::array<double, 9> cov;
+        std::copy(f->cov().begin(), f->cov().end(), cov.begin());
+        const auto r = ekf_.on_fix(f->hdr().stamp_ns(), f->pose().x_m(), f->pose().y_m(),
+                                   f->pose().yaw_rad(), cov);
+        if (r.status == tp::estimation::FixStatus::RejectedGate ||
+            r.status == tp::estimation::FixStatus::RejectedInvalid ||
+            r.status == tp::estimation::FixStatus::RejectedStale) {
+          problem = std::string("pose fix rejected: ") + r.reason;
+        }
+      }
+    }
+    if (!ekf_.initialised()) {
+      health_.step(now);
+      return;
+    }
+    const auto e = ekf_.estimate_at(now);
+    tp::msg::NavState n;
+    n.pose().x_m(e.x_m);
+    n.pose().y_m(e.y_m);
+    n.pose().yaw_rad(e.yaw_rad);
+    n.speed_m_s(e.speed_m_s);
+    // The gyro (bias removed) is the better yaw rate while it is fresh; the kinematic one else.
+    const bool gyro_fresh = tp::bus::age_s(now, last_gyro_stamp_) < 0.2;
+    n.yaw_rate_rad_s(gyro_fresh ? last_gyro_ - e.gyro_bias_rad_s : e.yaw_rate_rad_s);
+    n.slip_left(e.slip_left);
+    n.slip_right(e.slip_right);
+    n.gyro_bias_rad_s(e.gyro_bias_rad_s);
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) n.cov()[r * 3 + c] = e.covariance[r * 6 + c];
+    }
+    n.since_fix_s(e.time_since_fix_s);
+    n.valid(e.valid);
+    nav_w_->publish(n, now);
+    if (!e.valid) {
+      health_.set(tp::msg::HEALTH_ERROR, "estimate invalid: no fix for too long");
+    } else if (e.time_since_fix_s > p_.fix_warn_s) {
+      health_.set(tp::msg::HEALTH_WARN, "no pose fix accepted for " +
+                                            std::to_string(static_cast<int>(e.time_since_fix_s)) + " s");
+    } else if (!problem.empty()) {
+      health_.set(tp::msg::HEALTH_WARN, problem);
+    } else {
+      health_.set(tp::msg::HEALTH_OK, "");
+    }
+    health_.step(now);
+  }
+
+  tp::bus::ServiceContext& ctx_;
+  FusionServiceParams p_;
+  tp::estimation::TrackEkf ekf_;
+  tp::bus::HealthReporter health_;
+  std::unique_ptr<tp::bus::Reader<tp::msg::TrackOdometry>> odo_r_;
+  std::unique_ptr<tp::bus::Reader<tp::msg::YawRate>> gyro_r_;
+  std::unique_ptr<tp::bus::Reader<tp::msg::PoseFix>> fix_r_;
+  std::unique_ptr<tp::bus::Writer<tp::msg::NavState>> nav_w_;
+  double last_gyro_ = 0;
+  tp::time::Nanos last_gyro_stamp_ = -1;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  FusionServiceParams p;
+  tp::params::Registry reg;
+  p.declare(reg);
+  tp::bus::ServiceSpec spec{"fusion", "trackpilot odometry fusion EKF", [&] { p.validate(); }, {}};
+  return tp::bus::run_service(argc, argv, spec, reg, [&](tp::bus::ServiceContext& ctx) {
+    FusionNode node(ctx, p);
+    node.run();
+  });
+}

@@ -1,0 +1,209 @@
+// tp-plant: the simulated soft-soil tracked vehicle standing in for the motor drivers, encoders,
+// rate gyro and pose-fix system. It subscribes and publishes exactly what the hardware side
+// would (tp/hw/*, tp/nav/pose_fix), plus the bus clock and the truth, and integrates the
+// vehicle model at plant.rate_hz, paced to plant.real_time_factor x wall time.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <thread>
+
+#include "bus/service.hpp"
+#include "bus/topics.hpp"
+#include "guidance/mission.hpp"
+#include "sim/model/plant.hpp"
+#include "sim/model/sensors.hpp"
+
+namespace {
+
+struct PlantServiceParams {
+  tp::sim::PlantParams plant;
+  tp::sim::SensorParams sensors;
+  double rate_hz = 1000.0;
+  double clock_period_s = 0.005;
+  double truth_rate_hz = 20.0;
+  double real_time_factor = 1.0;
+  double drive_timeout_s = 0.25;
+  double start_x_m = 1.0, start_y_m = 1.0, start_yaw_rad = 0.0;
+
+  void declare(tp::params::Registry& r) {
+    plant.declare(r, "");
+    sensors.declare(r, "sensors.");
+    r.add("plant.rate_hz", &rate_hz, "Hz", 1000, 20000, "integration rate of the vehicle model")
+        .add("plant.clock_period_s", &clock_period_s, "s", 0.001, 0.05,
+             "simulation time between bus clock samples")
+        .add("plant.truth_rate_hz", &truth_rate_hz, "Hz", 1, 1000, "truth publication rate")
+        .add("plant.real_time_factor", &real_time_factor, "-", 0.1, 100,
+             "simulated seconds per wall second")
+        .add("plant.drive_timeout_s", &drive_timeout_s, "s", 0.01, 10,
+             "the drivers' own watchdog: no MotorDrive for this long disables the motors")
+        .add("plant.start_x_m", &start_x_m, "m", -1e4, 1e4, "start position x, world frame")
+        .add("plant.start_y_m", &start_y_m, "m", -1e4, 1e4, "start position y, world frame")
+        .add("plant.start_yaw_rad", &start_yaw_rad, "rad", -M_PI, M_PI, "start heading");
+  }
+  void validate() const {
+    plant.validate();
+    sensors.validate();
+    tp::params::require(clock_period_s * rate_hz >= 1.0 - 1e-9,
+                        "plant: clock_period_s is shorter than one integration step");
+  }
+};
+
+class PlantNode {
+ public:
+  PlantNode(tp::bus::ServiceContext& ctx, const PlantServiceParams& p)
+      : ctx_(ctx), p_(p), plant_(p.plant), sensors_(p.sensors), health_(ctx.bus, ctx.service) {
+    auto& b = ctx.bus;
+    drive_r_ = b.reader<tp::msg::MotorDrive>(tp::bus::topic::kMotorDrive, tp::bus::qos::kCommands, false);
+    clock_w_ = b.writer<tp::msg::Clock>(tp::bus::topic::kClock, tp::bus::qos::kClock);
+    fb_w_ = b.writer<tp::msg::DriveFeedback>(tp::bus::topic::kDriveFeedback, tp::bus::qos::kSensors);
+    gyro_w_ = b.writer<tp::msg::GyroSample>(tp::bus::topic::kGyroSample, tp::bus::qos::kSensors);
+    fix_w_ = b.writer<tp::msg::PoseFix>(tp::bus::topic::kPoseFix, tp::bus::qos::kSensors);
+    truth_w_ = b.writer<tp::msg::PlantTruth>(tp::bus::topic::kPlantTruth, tp::bus::qos::kState);
+    plant_.reset(p.start_x_m, p.start_y_m, p.start_yaw_rad);
+  }
+
+  void run() {
+    const tp::time::Nanos dt = tp::time::from_seconds(1.0 / p_.rate_hz);
+    const tp::time::Nanos clock_period = tp::time::from_seconds(p_.clock_period_s);
+    const tp::time::Nanos truth_period = tp::time::from_seconds(1.0 / p_.truth_rate_hz);
+    tp::time::Nanos t = 0, next_clock = 0, next_truth = 0;
+    const auto wall0 = std::chrono::steady_clock::now();
+    std::cerr << "plant: start at (" << p_.start_x_m << ", " << p_.start_y_m << ", "
+              << p_.start_yaw_rad << " rad), real-time factor " << p_.real_time_factor << "\n";
+    health_.set(tp::msg::HEALTH_OK);
+    while (!ctx_.stop.load()) {
+      take_drive(t);
+      plant_.step(tp::time::to_seconds(dt));
+      t += dt;
+      publish_sensors(t);
+      if (t >= next_truth) {
+        publish_truth(t);
+        next_truth += truth_period;
+      }
+      if (t >= next_clock) {
+        tp::msg::Clock c;
+        c.real_time_factor(p_.real_time_factor);
+        c.paused(false);
+        clock_w_->publish(c, t);
+        health_.step(t);
+        next_clock += clock_period;
+        // Pace: simulated time t should be reached at wall0 + t / rtf.
+        const auto target = wall0 + std::chrono::nanoseconds(
+                                        static_cast<std::int64_t>(t / p_.real_time_factor));
+        std::this_thread::sleep_until(target);
+      }
+    }
+    health_.set(tp::msg::HEALTH_STOPPED);
+    health_.publish_now(t);
+  }
+
+ private:
+  void take_drive(tp::time::Nanos t) {
+    for (const auto& d : drive_r_->take()) {
+      if (d.vehicle_id().to_string() != ctx_.bus.vehicle_id()) continue;
+      left_ = d.left_rad_s();
+      right_ = d.right_rad_s();
+      enable_ = d.enable();
+      last_drive_ = t;
+    }
+    const bool fresh = tp::bus::age_s(t, last_drive_) <= p_.drive_timeout_s;
+    plant_.set_drive(left_, right_, enable_ && fresh);
+  }
+
+  void publish_sensors(tp::time::Nanos t) {
+    const auto out = sensors_.update(t, plant_.state());
+    for (const auto& e : out.encoders) {
+      tp::msg::DriveFeedback f;
+      f.left_counts(e.left_counts);
+      f.right_counts(e.right_counts);
+      f.left_rad_s(e.left_rad_s);
+      f.right_rad_s(e.right_rad_s);
+      f.counts_per_rev(static_cast<std::uint32_t>(p_.sensors.encoder_counts_per_rev));
+      fb_w_->publish(f, e.stamp_ns);
+    }
+    for (const auto& g : out.gyros) {
+      tp::msg::GyroSample m;
+      m.rate_rad_s(g.rate_rad_s);
+      gyro_w_->publish(m, g.stamp_ns);
+    }
+    for (const auto& x : out.fixes) {
+      tp::msg::PoseFix f;
+      f.pose().x_m(x.x_m);
+      f.pose().y_m(x.y_m);
+      f.pose().yaw_rad(x.yaw_rad);
+      std::copy(x.cov.begin(), x.cov.end(), f.cov().begin());
+      f.source(tp::msg::FIX_SIMULATED);
+      f.latency_s(tp::time::to_seconds(x.available_at_ns - x.capture_stamp_ns));
+      fix_w_->publish(f, x.capture_stamp_ns);
+    }
+  }
+
+  void publish_truth(tp::time::Nanos t) {
+    const auto& s = plant_.state();
+    tp::msg::PlantTruth m;
+    m.pose().x_m(s.x_m);
+    m.pose().y_m(s.y_m);
+    m.pose().yaw_rad(s.yaw_rad);
+    m.vx_m_s(s.vx_m_s);
+    m.vy_m_s(s.vy_m_s);
+    m.yaw_rate_rad_s(s.yaw_rate_rad_s);
+    m.left_rad_s(s.left_rad_s);
+    m.right_rad_s(s.right_rad_s);
+    m.slip_left(s.slip_left);
+    m.slip_right(s.slip_right);
+    m.traction_left_n(s.traction_left_n);
+    m.traction_right_n(s.traction_right_n);
+    m.hose_fx_n(s.hose_fx_n);
+    m.hose_fy_n(s.hose_fy_n);
+    truth_w_->publish(m, t);
+  }
+
+  tp::bus::ServiceContext& ctx_;
+  PlantServiceParams p_;
+  tp::sim::Plant plant_;
+  tp::sim::SensorModel sensors_;
+  tp::bus::HealthReporter health_;
+  std::unique_ptr<tp::bus::Reader<tp::msg::MotorDrive>> drive_r_;
+  std::unique_ptr<tp::bus::Writer<tp::msg::Clock>> clock_w_;
+  std::unique_ptr<tp::bus::Writer<tp::msg::DriveFeedback>> fb_w_;
+  std::unique_ptr<tp::bus::Writer<tp::msg::GyroSample>> gyro_w_;
+  std::unique_ptr<tp::bus::Writer<tp::msg::PoseFix>> fix_w_;
+  std::unique_ptr<tp::bus::Writer<tp::msg::PlantTruth>> truth_w_;
+  double left_ = 0, right_ = 0;
+  bool enable_ = false;
+  tp::time::Nanos last_drive_ = -1;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  PlantServiceParams p;
+  tp::params::Registry reg;
+  p.declare(reg);
+  double rtf = 0;
+  std::string start_from;
+  tp::bus::ServiceSpec spec{
+      "plant", "trackpilot simulated plant (motors, encoders, gyro, pose fixes)",
+      [&] {
+        if (rtf > 0) reg.set("plant.real_time_factor", std::to_string(rtf));
+        if (!start_from.empty()) {
+          const auto m = tp::guidance::load_mission_file(start_from);
+          if (!m.start) throw tp::params::ParamError(start_from + ": mission has no start pose");
+          p.start_x_m = m.start->x_m;
+          p.start_y_m = m.start->y_m;
+          p.start_yaw_rad = m.start->yaw_rad;
+        }
+        p.validate();
+      },
+      [&](CLI::App& app) {
+        app.add_option("--rtf", rtf, "real-time factor (overrides plant.real_time_factor)");
+        app.add_option("--start-from", start_from, "start at the start pose of this mission file")
+            ->check(CLI::ExistingFile);
+      }};
+  return tp::bus::run_service(argc, argv, spec, reg, [&](tp::bus::ServiceContext& ctx) {
+    PlantNode node(ctx, p);
+    node.run();
+  });
+}

@@ -1,0 +1,2 @@
+tp_add_gtest(NAME test_drive_gate LABEL unit TIMEOUT 30
+  SOURCES test_command_gate.cpp LIBS tp_drive)

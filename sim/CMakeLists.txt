@@ -1,4 +1,4 @@
-foreach(part model sil)
+foreach(part model sil tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

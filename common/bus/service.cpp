@@ -9,6 +9,7 @@
 
 #include "bus/bus_clock.hpp"
 #include "bus/topics.hpp"
+#include "config/process_config.hpp"
 
 namespace tp::bus {
 namespace {
@@ -16,24 +17,6 @@ namespace {
 std::atomic<bool> g_stop{false};
 std::string g_config_dir = ".";
 void on_signal(int) { g_stop.store(true); }
-
-// Sections of the shared per-host config file. A service reads its own sections and skips the
-// other known ones; a key in no known section is an error everywhere.
-const std::vector<std::string> kKnownSections = {
-    "vehicle.", "soil.", "motor.", "hose.", "sensors.", "plant.", "guidance.", "control.",
-    "fusion.", "motor_io.", "station.", "drive.", "slip_curve."};
-
-std::vector<std::string> sections_not_declared(const tp::params::Registry& r) {
-  std::vector<std::string> out;
-  for (const auto& s : kKnownSections) {
-    bool declared = false;
-    for (const auto& n : r.names()) {
-      if (n.rfind(s, 0) == 0) declared = true;
-    }
-    if (!declared) out.push_back(s);
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -53,8 +36,10 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
                  "participant profile name in the XML file");
   app.add_option("--vehicle-id", bus_opt.vehicle_id, "vehicle id (the topic instance key)");
   app.add_option("--config", config_files, "parameter file (YAML); repeat to layer files, later wins")
-      ->check(CLI::ExistingFile);
-  app.add_option("--set", sets, "override a parameter: name=value (repeatable)");
+      ->check(CLI::ExistingFile)
+      ->allow_extra_args(false);
+  app.add_option("--set", sets, "override a parameter: name=value (repeatable)")
+      ->allow_extra_args(false);
   app.add_option("--clock", clock_kind, "time source: bus (simulation clock) or system")
       ->check(CLI::IsMember({"bus", "system"}));
   app.add_flag("--print-params", print_params, "print the parameter table and exit");
@@ -73,7 +58,7 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
     if (g_config_dir.empty()) g_config_dir = ".";
   }
   try {
-    for (const auto& f : config_files) params.load_yaml_file(f, sections_not_declared(params));
+    tp::params::load_config_files(params, config_files, tp::config::known_sections());
     for (const auto& s : sets) params.set_assignment(s);
     if (spec.validate) spec.validate();
   } catch (const tp::params::ParamError& e) {
@@ -144,10 +129,7 @@ void run_periodic(time::Clock& clock, time::Nanos period, const std::atomic<bool
   }
 }
 
-std::string resolve_config_path(const std::string& path) {
-  if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
-  return (std::filesystem::path(g_config_dir) / path).string();
-}
+const std::string& config_dir() { return g_config_dir; }
 
 double age_s(time::Nanos now, time::Nanos then) {
   if (then < 0) return std::numeric_limits<double>::infinity();

@@ -68,9 +68,9 @@ class HealthReporter {
 void run_periodic(time::Clock& clock, time::Nanos period, const std::atomic<bool>& stop,
                   const std::function<void(time::Nanos)>& step);
 
-/// A path from a parameter file: absolute paths as they are; relative ones against the folder of
-/// the --config file (or the working directory without one).
-std::string resolve_config_path(const std::string& path);
+/// The folder of the last --config file (or "." without one): relative paths in parameter files
+/// are taken against it.
+const std::string& config_dir();
 
 /// Seconds between two bus stamps, or +infinity when `then` is negative ("never").
 double age_s(time::Nanos now, time::Nanos then);

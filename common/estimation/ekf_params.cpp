@@ -73,18 +73,26 @@ double EkfParams::gate_threshold() const {
 namespace {
 // CDF of chi-square with 3 dof: erf(sqrt(x/2)) - sqrt(2x/pi) exp(-x/2).
 double chi_square_3dof_cdf(double x) {
-  if (x <= 0) return 0.0;
+  if (x <= 0) {
+    return 0.0;
+  }
   constexpr double kPi = 3.14159265358979323846;
   return std::erf(std::sqrt(0.5 * x)) - std::sqrt(2.0 * x / kPi) * std::exp(-0.5 * x);
 }
 }  // namespace
 
 double chi_square_3dof_quantile(double p) {
-  if (!(p > 0)) return 0.0;
-  if (p >= 1) return std::numeric_limits<double>::infinity();
+  if (!(p > 0)) {
+    return 0.0;
+  }
+  if (p >= 1) {
+    return std::numeric_limits<double>::infinity();
+  }
   // The CDF is monotone; bisection to machine precision is fast enough for a parameter.
   double lo = 0, hi = 1;
-  while (chi_square_3dof_cdf(hi) < p && hi < 1e4) hi *= 2;
+  while (chi_square_3dof_cdf(hi) < p && hi < 1e4) {
+    hi *= 2;
+  }
   for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
     const double mid = 0.5 * (lo + hi);
     (chi_square_3dof_cdf(mid) < p ? lo : hi) = mid;

@@ -27,14 +27,20 @@ FixResult invalid(const char* why) {
 /// Reads a row-major 3x3 pose covariance; empty reason when it is finite, symmetric and positive
 /// definite.
 const char* read_covariance(const std::array<double, 9>& c, Eigen::Matrix3d& R) {
-  for (double e : c)
-    if (!std::isfinite(e)) return "covariance is not finite";
+  for (double e : c) {
+    if (!std::isfinite(e)) {
+      return "covariance is not finite";
+    }
+  }
   R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(c.data());
   const double scale = R.diagonal().cwiseAbs().maxCoeff();
-  if ((R - R.transpose()).cwiseAbs().maxCoeff() > 1e-6 * scale) return "covariance not symmetric";
+  if ((R - R.transpose()).cwiseAbs().maxCoeff() > 1e-6 * scale) {
+    return "covariance not symmetric";
+  }
   R = 0.5 * (R + R.transpose()).eval();
-  if ((R.diagonal().array() <= 0).any() || R.llt().info() != Eigen::Success)
+  if ((R.diagonal().array() <= 0).any() || R.llt().info() != Eigen::Success) {
     return "covariance not positive definite";
+  }
   return "";
 }
 }  // namespace
@@ -70,8 +76,12 @@ InputStatus TrackEkf::on_tracks(Nanos stamp, double left_rad_s, double right_rad
   e.a = left_rad_s;
   e.b = right_rad_s;
   const FixResult r = insert(std::move(e));
-  if (r.status == FixStatus::RejectedStale) return InputStatus::RejectedStale;
-  if (r.status == FixStatus::RejectedInvalid) return InputStatus::RejectedInvalid;
+  if (r.status == FixStatus::RejectedStale) {
+    return InputStatus::RejectedStale;
+  }
+  if (r.status == FixStatus::RejectedInvalid) {
+    return InputStatus::RejectedInvalid;
+  }
   ++stats_.tracks;
   return InputStatus::Accepted;
 }
@@ -87,8 +97,12 @@ InputStatus TrackEkf::on_gyro(Nanos stamp, double rate_rad_s) {
   e.kind = Kind::Gyro;
   e.a = rate_rad_s;
   const FixResult r = insert(std::move(e));
-  if (r.status == FixStatus::RejectedStale) return InputStatus::RejectedStale;
-  if (r.status == FixStatus::RejectedInvalid) return InputStatus::RejectedInvalid;
+  if (r.status == FixStatus::RejectedStale) {
+    return InputStatus::RejectedStale;
+  }
+  if (r.status == FixStatus::RejectedInvalid) {
+    return InputStatus::RejectedInvalid;
+  }
   ++stats_.gyros;
   return InputStatus::Accepted;
 }
@@ -152,13 +166,19 @@ FixResult TrackEkf::init(Nanos stamp, double x_m, double y_m, double yaw_rad,
   } else {
     r = insert(std::move(e));
   }
-  if (r.status == FixStatus::Initialised) ++stats_.fixes_initialised;
-  if (r.status == FixStatus::RejectedInvalid) ++stats_.rejected_invalid;
+  if (r.status == FixStatus::Initialised) {
+    ++stats_.fixes_initialised;
+  }
+  if (r.status == FixStatus::RejectedInvalid) {
+    ++stats_.rejected_invalid;
+  }
   return r;
 }
 
 NavEstimate TrackEkf::estimate() const {
-  if (events_.empty()) return NavEstimate{};
+  if (events_.empty()) {
+    return NavEstimate{};
+  }
   return estimate_at(events_.back().stamp);
 }
 
@@ -188,7 +208,9 @@ NavEstimate TrackEkf::estimate_at(Nanos stamp) const {
 NavEstimate TrackEkf::make_estimate(const Filter& f, Nanos stamp) const {
   NavEstimate n;
   n.stamp_ns = stamp;
-  if (!f.initialised || !finite(f.x, f.P)) return n;
+  if (!f.initialised || !finite(f.x, f.P)) {
+    return n;
+  }
   const bool fresh =
       f.have_tracks && stamp < f.tracks_stamp + tp::time::from_seconds(p_.track_timeout_s);
   const double wl = fresh ? f.left_rad_s : 0.0, wr = fresh ? f.right_rad_s : 0.0;

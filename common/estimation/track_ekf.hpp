@@ -9,7 +9,8 @@
 // it, for `history_s`; an input stamped in the past (a vision fix 100-300 ms late, an acoustic fix
 // seconds late) is applied at its stamp and the later inputs are replayed, so the result equals
 // that of the same input delivered on time. Inputs older than the history are rejected as stale.
-// Time passes only through the stamps; the filter reads no clock.
+// Time passes only through the stamps; the filter reads no clock. Not thread-safe: the fusion
+// service calls it from one thread.
 #pragma once
 
 #include <array>

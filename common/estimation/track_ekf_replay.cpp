@@ -18,8 +18,12 @@ FixResult invalid(const char* why) {
 }  // namespace
 
 bool TrackEkf::stale(Nanos stamp) const {
-  if (pruned_ && stamp < base_stamp_) return true;
-  if (events_.empty()) return false;
+  if (pruned_ && stamp < base_stamp_) {
+    return true;
+  }
+  if (events_.empty()) {
+    return false;
+  }
   return stamp < events_.back().stamp - tp::time::from_seconds(p_.history_s);
 }
 
@@ -33,7 +37,9 @@ FixResult TrackEkf::insert(Event e) {
                               [](Nanos s, const Event& ev) { return s < ev.stamp; });
   Filter f = pos == events_.begin() ? base_ : std::prev(pos)->after;
   const FixResult result = apply(f, e);
-  if (result.status == FixStatus::RejectedInvalid) return result;
+  if (result.status == FixStatus::RejectedInvalid) {
+    return result;
+  }
   e.after = f;
   pos = events_.insert(pos, std::move(e));
   if (std::next(pos) != events_.end()) {
@@ -60,7 +66,9 @@ void TrackEkf::prune() {
 }
 
 void TrackEkf::predict_to(Filter& f, Nanos t) const {
-  if (!f.initialised) return;
+  if (!f.initialised) {
+    return;
+  }
   const Nanos max_step = std::max<Nanos>(1, tp::time::from_seconds(p_.max_step_s));
   const Nanos timeout = tp::time::from_seconds(p_.track_timeout_s);
   while (f.t < t) {
@@ -118,8 +126,12 @@ FixResult TrackEkf::apply(Filter& f, const Event& e) const {
       f.tracks_stamp = e.stamp;
       return {FixStatus::Accepted, 0.0, ""};
     case Kind::Gyro:
-      if (!f.initialised) return {FixStatus::Accepted, 0.0, "not initialised: ignored"};
-      if (!apply_gyro(f, e)) return invalid("gyro update not finite");
+      if (!f.initialised) {
+        return {FixStatus::Accepted, 0.0, "not initialised: ignored"};
+      }
+      if (!apply_gyro(f, e)) {
+        return invalid("gyro update not finite");
+      }
       return {FixStatus::Accepted, 0.0, ""};
     case Kind::Fix:
       return apply_fix(f, e);
@@ -152,7 +164,9 @@ bool TrackEkf::apply_gyro(Filter& f, const Event& e) const {
     g.gyro_samples = 0;
     g.gyro_sum_rad_s = g.left_angle_rad = g.right_angle_rad = 0;
   }
-  if (!finite(g.x, g.P)) return false;
+  if (!finite(g.x, g.P)) {
+    return false;
+  }
   f = std::move(g);
   return true;
 }
@@ -166,10 +180,14 @@ FixResult TrackEkf::apply_fix(Filter& f, const Event& e) const {
   predict_to(g, e.stamp);
   const Eigen::Vector3d z(e.a, e.b, e.c);
   const PoseInnovation in = pose_innovation(g.x, g.P, z, e.R);
-  if (!std::isfinite(in.nis)) return invalid("innovation not finite");
+  if (!std::isfinite(in.nis)) {
+    return invalid("innovation not finite");
+  }
   if (in.nis <= gate_) {
     pose_update(g.x, g.P, in, e.R, p_);
-    if (!finite(g.x, g.P)) return invalid("fix update not finite");
+    if (!finite(g.x, g.P)) {
+      return invalid("fix update not finite");
+    }
     g.last_fix_stamp = e.stamp;
     g.rejected.clear();
     f = std::move(g);
@@ -178,7 +196,9 @@ FixResult TrackEkf::apply_fix(Filter& f, const Event& e) const {
   // Gated: the state stays as it was (not even predicted), only the run of rejections grows.
   f.rejected.push_back({in.nu, in.S});
   const size_t n = static_cast<size_t>(p_.gate_max_consecutive_rejects);
-  if (f.rejected.size() > n) f.rejected.erase(f.rejected.begin());
+  if (f.rejected.size() > n) {
+    f.rejected.erase(f.rejected.begin());
+  }
   if (f.rejected.size() >= n && consistent(f.rejected)) {
     set_pose(g, e);
     f = std::move(g);
@@ -202,7 +222,9 @@ bool TrackEkf::consistent(const std::vector<Rejected>& run) const {
   for (size_t i = 0; i < run.size(); ++i) {
     Eigen::Vector3d r = d[i] - mean;
     r(2) = wrap_angle(r(2));
-    if (!(r.dot(run[i].S.llt().solve(r)) <= gate_)) return false;
+    if (!(r.dot(run[i].S.llt().solve(r)) <= gate_)) {
+      return false;
+    }
   }
   return true;
 }

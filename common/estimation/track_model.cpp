@@ -26,9 +26,13 @@ void joseph_update(StateVector& x, StateMatrix& P, const Eigen::Matrix<double, M
 }  // namespace
 
 double wrap_angle(double a) {
-  if (!std::isfinite(a)) return 0.0;
+  if (!std::isfinite(a)) {
+    return 0.0;
+  }
   double w = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
-  if (w <= -kPi) w += 2.0 * kPi;
+  if (w <= -kPi) {
+    w += 2.0 * kPi;
+  }
   return w;
 }
 
@@ -151,7 +155,9 @@ double gyro_update(StateVector& x, StateMatrix& P, double rate, double wl, doubl
 double gyro_variance(const StateVector& x, int samples, double window_s,
                      const tp::vehicle::VehicleParams& v, const EkfParams& p) {
   const double g = p.gyro_noise_std_rad_s * p.gyro_noise_std_rad_s / std::max(1, samples);
-  if (!(window_s > 0)) return g;
+  if (!(window_s > 0)) {
+    return g;
+  }
   const double k = v.sprocket_radius_m / (2.0 * v.half_gauge_m);
   const double q = p.track_speed_noise_density * p.track_speed_noise_density / window_s;
   const double al = 1.0 - x(kSlipLeft), ar = 1.0 - x(kSlipRight);
@@ -181,7 +187,9 @@ void cap_covariance(StateMatrix& P, const EkfParams& p) {
       any = true;
     }
   }
-  if (any) P = d.asDiagonal() * P * d.asDiagonal();
+  if (any) {
+    P = d.asDiagonal() * P * d.asDiagonal();
+  }
 }
 
 }  // namespace tp::estimation

@@ -202,4 +202,16 @@ std::string Registry::table() const {
   return s.str();
 }
 
+void load_config_files(Registry& r, const std::vector<std::string>& files,
+                       const std::vector<std::string>& known_sections) {
+  std::vector<std::string> skip;
+  const auto names = r.names();
+  for (const auto& sec : known_sections) {
+    const bool declared = std::any_of(names.begin(), names.end(),
+                                      [&](const std::string& n) { return n.rfind(sec, 0) == 0; });
+    if (!declared) skip.push_back(sec);
+  }
+  for (const auto& f : files) r.load_yaml_file(f, skip);
+}
+
 }  // namespace tp::params

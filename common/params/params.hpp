@@ -65,6 +65,12 @@ class Registry {
   std::vector<std::string> order_;
 };
 
+/// Loads layered parameter files into `r` (later files win). Keys under a section of
+/// `known_sections` (e.g. "control.") that `r` declares nothing under are skipped: a shared
+/// host file carries sections for every process. Any other unknown key is an error.
+void load_config_files(Registry& r, const std::vector<std::string>& files,
+                       const std::vector<std::string>& known_sections);
+
 /// Throws ParamError("<what>: <why>") when `ok` is false; for cross-parameter checks.
 inline void require(bool ok, const std::string& why) {
   if (!ok) throw ParamError(why);

@@ -9,7 +9,7 @@ sensors:
   seed: 7
 control:
   preset: trackpilot
-  slip_curve_file: slip_curve_paper.yaml
+  slip_curve_file: slip_curve_plant.yaml
   rate_hz: 20
 guidance:
   rate_hz: 20

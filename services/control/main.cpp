@@ -5,59 +5,17 @@
 
 #include "bus/service.hpp"
 #include "bus/topics.hpp"
-#include "control/control_presets.hpp"
-#include "control/track_speed_controller.hpp"
-#include "vehicle/vehicle_params.hpp"
+#include "config/process_config.hpp"
 
 namespace {
 
-struct ControlServiceParams {
-  tp::vehicle::VehicleParams vehicle;
-  tp::control::ControllerParams controller;
-  std::string preset = "trackpilot";
-  std::string slip_curve_file = "slip_curve_paper.yaml";
-  double rate_hz = 20.0;
-  double nav_timeout_s = 0.5;
-  double reference_timeout_s = 0.5;
-  tp::control::ControlGains declared_gains;
-
-  void declare(tp::params::Registry& r) {
-    vehicle.declare(r, "vehicle.");
-    controller.declare(r, "control.");
-    declared_gains = controller.gains;
-    std::vector<std::string> presets = tp::control::preset_names();
-    presets.push_back("custom");
-    r.add("control.preset", &preset, "gain set: a named preset, or custom (the control.gains.* values)",
-          presets)
-        .add("control.slip_curve_file", &slip_curve_file,
-             "net force vs slip curve (YAML or CSV), relative to the config file")
-        .add("control.rate_hz", &rate_hz, "Hz", 1, 500, "control loop rate")
-        .add("control.nav_timeout_s", &nav_timeout_s, "s", 0.01, 10,
-             "navigation older than this stops the tracks")
-        .add("control.reference_timeout_s", &reference_timeout_s, "s", 0.01, 10,
-             "a guidance reference older than this stops the tracks");
-  }
-  void validate() {
-    vehicle.validate();
-    if (preset != "custom") {
-      const auto& g = controller.gains;
-      const auto& d = declared_gains;
-      tp::params::require(g.k_v_p == d.k_v_p && g.k_v_i == d.k_v_i && g.k_psi_d == d.k_psi_d &&
-                              g.k_psi_p == d.k_psi_p && g.k_psi == d.k_psi,
-                          "control: gains are set one by one but control.preset is '" + preset +
-                              "', which would replace them; set control.preset: custom");
-      tp::control::apply_preset(preset, controller);
-    }
-    controller.validate();
-  }
-};
+using ControlServiceParams = tp::config::ControlConfig;
 
 class ControlNode {
  public:
   ControlNode(tp::bus::ServiceContext& ctx, const ControlServiceParams& p)
       : ctx_(ctx), p_(p),
-        controller_(p.controller, p.vehicle,
-                    tp::control::SlipCurve::load(tp::bus::resolve_config_path(p.slip_curve_file))),
+        controller_(p.controller, p.vehicle, p.curve()),
         health_(ctx.bus, ctx.service) {
     nav_r_ = ctx.bus.reader<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState, false);
     ref_r_ = ctx.bus.reader<tp::msg::GuidanceReference>(tp::bus::topic::kGuidanceReference,
@@ -145,7 +103,7 @@ int main(int argc, char** argv) {
   tp::params::Registry reg;
   p.declare(reg);
   tp::bus::ServiceSpec spec{"control", "trackpilot track-speed controller (Eq. 12-25)",
-                            [&] { p.validate(); }, {}};
+                            [&] { p.validate(tp::bus::config_dir()); }, {}};
   return tp::bus::run_service(argc, argv, spec, reg, [&](tp::bus::ServiceContext& ctx) {
     ControlNode node(ctx, p);
     node.run();

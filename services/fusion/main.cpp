@@ -9,29 +9,12 @@
 
 #include "bus/service.hpp"
 #include "bus/topics.hpp"
+#include "config/process_config.hpp"
 #include "estimation/track_ekf.hpp"
-#include "vehicle/vehicle_params.hpp"
 
 namespace {
 
-struct FusionServiceParams {
-  tp::vehicle::VehicleParams vehicle;
-  tp::estimation::EkfParams ekf;
-  double rate_hz = 50.0;
-  double fix_warn_s = 5.0;
-
-  void declare(tp::params::Registry& r) {
-    vehicle.declare(r, "vehicle.");
-    ekf.declare(r, "fusion.");
-    r.add("fusion.rate_hz", &rate_hz, "Hz", 1, 1000, "state publication rate")
-        .add("fusion.fix_warn_s", &fix_warn_s, "s", 0.1, 3600,
-             "warn when no fix was accepted for this long");
-  }
-  void validate() const {
-    vehicle.validate();
-    ekf.validate();
-  }
-};
+using FusionServiceParams = tp::config::FusionConfig;
 
 class FusionNode {
  public:

@@ -1,2 +1,2 @@
 add_executable(tp-guidance main.cpp)
-target_link_libraries(tp-guidance PRIVATE tp_bus tp_guidance)
+target_link_libraries(tp-guidance PRIVATE tp_bus tp_config)

@@ -7,28 +7,11 @@
 #include "bus/mission_convert.hpp"
 #include "bus/service.hpp"
 #include "bus/topics.hpp"
-#include "guidance/executor.hpp"
+#include "config/process_config.hpp"
 
 namespace {
 
-struct GuidanceServiceParams {
-  tp::guidance::GuidanceParams guidance;
-  tp::guidance::ExecutorParams executor;
-  double rate_hz = 20.0;
-  double nav_timeout_s = 0.5;
-
-  void declare(tp::params::Registry& r) {
-    guidance.declare(r, "guidance.");
-    executor.declare(r, "guidance.mission.");
-    r.add("guidance.rate_hz", &rate_hz, "Hz", 1, 200, "guidance loop rate")
-        .add("guidance.nav_timeout_s", &nav_timeout_s, "s", 0.01, 10,
-             "navigation older than this counts as lost");
-  }
-  void validate() const {
-    guidance.validate();
-    executor.validate();
-  }
-};
+using GuidanceServiceParams = tp::config::GuidanceConfig;
 
 std::optional<tp::guidance::Command> to_command(std::uint8_t c) {
   using tp::guidance::Command;
@@ -153,13 +136,13 @@ class GuidanceNode {
     st.reason(why.substr(0, 127));
     status_w_->publish(st, now);
 
-    if (out.state == tp::guidance::State::Running && !nav_valid) {
-      health_.set(tp::msg::HEALTH_WARN, "navigation lost while running");
-    } else if (out.state == tp::guidance::State::Failed) {
-      health_.set(tp::msg::HEALTH_WARN, "mission failed: " + exec_.reason());
-    } else {
-      health_.set(tp::msg::HEALTH_OK, "");
-    }
+    // Paused or failed by itself (navigation or link lost), not by the operator: warn.
+    const std::string& why_state = exec_.reason();
+    const bool self_stopped = (out.state == tp::guidance::State::Paused ||
+                               out.state == tp::guidance::State::Failed) &&
+                              (why_state.rfind("nav lost", 0) == 0 || why_state.rfind("link lost", 0) == 0);
+    health_.set(self_stopped ? tp::msg::HEALTH_WARN : tp::msg::HEALTH_OK,
+                self_stopped ? why_state : "");
     health_.step(now);
   }
 

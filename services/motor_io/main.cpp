@@ -9,33 +9,12 @@
 
 #include "bus/service.hpp"
 #include "bus/topics.hpp"
-#include "drive/command_gate.hpp"
+#include "config/process_config.hpp"
 #include "motor_io/sim_driver.hpp"
 
 namespace {
 
-struct MotorIoParams {
-  tp::drive::DriveLimits limits;
-  double rate_hz = 100.0;
-  double status_timeout_s = 1.0;
-  double feedback_timeout_s = 0.5;
-  std::string driver = "sim";
-
-  void declare(tp::params::Registry& r) {
-    limits.declare(r, "motor_io.");
-    r.add("motor_io.rate_hz", &rate_hz, "Hz", 10, 1000, "drive loop rate")
-        .add("motor_io.status_timeout_s", &status_timeout_s, "s", 0.1, 10,
-             "guidance status older than this disarms the tracks")
-        .add("motor_io.feedback_timeout_s", &feedback_timeout_s, "s", 0.05, 10,
-             "no driver feedback for this long is a fault")
-        .add("motor_io.driver", &driver, "motor driver backend", {"sim"});
-  }
-  void validate() const {
-    limits.validate();
-    tp::params::require(limits.command_timeout_s >= 2.0 / rate_hz,
-                        "motor_io: command_timeout_s must cover at least two drive loop periods");
-  }
-};
+using MotorIoParams = tp::config::MotorIoConfig;
 
 class MotorIoNode {
  public:

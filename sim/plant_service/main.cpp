@@ -13,42 +13,12 @@
 #include "bus/topics.hpp"
 #include "guidance/mission.hpp"
 #include "sim/model/plant.hpp"
+#include "sim/model/plant_config.hpp"
 #include "sim/model/sensors.hpp"
 
 namespace {
 
-struct PlantServiceParams {
-  tp::sim::PlantParams plant;
-  tp::sim::SensorParams sensors;
-  double rate_hz = 1000.0;
-  double clock_period_s = 0.005;
-  double truth_rate_hz = 20.0;
-  double real_time_factor = 1.0;
-  double drive_timeout_s = 0.25;
-  double start_x_m = 1.0, start_y_m = 1.0, start_yaw_rad = 0.0;
-
-  void declare(tp::params::Registry& r) {
-    plant.declare(r, "");
-    sensors.declare(r, "sensors.");
-    r.add("plant.rate_hz", &rate_hz, "Hz", 1000, 20000, "integration rate of the vehicle model")
-        .add("plant.clock_period_s", &clock_period_s, "s", 0.001, 0.05,
-             "simulation time between bus clock samples")
-        .add("plant.truth_rate_hz", &truth_rate_hz, "Hz", 1, 1000, "truth publication rate")
-        .add("plant.real_time_factor", &real_time_factor, "-", 0.1, 100,
-             "simulated seconds per wall second")
-        .add("plant.drive_timeout_s", &drive_timeout_s, "s", 0.01, 10,
-             "the drivers' own watchdog: no MotorDrive for this long disables the motors")
-        .add("plant.start_x_m", &start_x_m, "m", -1e4, 1e4, "start position x, world frame")
-        .add("plant.start_y_m", &start_y_m, "m", -1e4, 1e4, "start position y, world frame")
-        .add("plant.start_yaw_rad", &start_yaw_rad, "rad", -M_PI, M_PI, "start heading");
-  }
-  void validate() const {
-    plant.validate();
-    sensors.validate();
-    tp::params::require(clock_period_s * rate_hz >= 1.0 - 1e-9,
-                        "plant: clock_period_s is shorter than one integration step");
-  }
-};
+using PlantServiceParams = tp::sim::PlantConfig;
 
 class PlantNode {
  public:

@@ -44,14 +44,18 @@ void expect_same(const te::NavEstimate& a, const te::NavEstimate& b, double tol)
   EXPECT_NEAR(a.slip_left, b.slip_left, tol);
   EXPECT_NEAR(a.slip_right, b.slip_right, tol);
   EXPECT_NEAR(a.gyro_bias_rad_s, b.gyro_bias_rad_s, tol);
-  for (int i = 0; i < 36; ++i) EXPECT_NEAR(a.covariance[i], b.covariance[i], tol) << i;
+  for (int i = 0; i < 36; ++i) {
+    EXPECT_NEAR(a.covariance[i], b.covariance[i], tol) << i;
+  }
 }
 
 bool all_finite(const te::NavEstimate& e) {
   bool ok = std::isfinite(e.x_m) && std::isfinite(e.y_m) && std::isfinite(e.yaw_rad) &&
             std::isfinite(e.speed_m_s) && std::isfinite(e.slip_left) &&
             std::isfinite(e.gyro_bias_rad_s) && std::isfinite(e.position_std_m);
-  for (double c : e.covariance) ok = ok && std::isfinite(c);
+  for (double c : e.covariance) {
+    ok = ok && std::isfinite(c);
+  }
   return ok;
 }
 }  // namespace
@@ -93,7 +97,9 @@ TEST(TrackEkf, DeadReckonsWithFixedSlip) {
   te::TrackEkf f(vehicle(), p);
   ASSERT_EQ(f.init(0, 1.0, 1.0, 0.0, diag_cov(0.01, 0.01)).status, FixStatus::Initialised);
   // 2 rad/s * 0.05 m * 0.9 = 0.09 m/s for 1 s (the last sample only opens the next interval).
-  for (int i = 0; i <= 100; ++i) f.on_tracks(i * 10 * kMs, 2, 2);
+  for (int i = 0; i <= 100; ++i) {
+    f.on_tracks(kMs * 10 * i, 2, 2);
+  }
   const te::NavEstimate e = f.estimate();
   EXPECT_EQ(e.stamp_ns, 1 * kSec);
   EXPECT_NEAR(e.x_m, 1.09, 1e-12);
@@ -112,18 +118,28 @@ TEST(TrackEkf, DeadReckonsWithFixedSlip) {
 TEST(TrackEkf, LateFixEqualsOnTimeFix) {
   te::EkfParams p;
   te::TrackEkf on_time(vehicle(), p), late(vehicle(), p);
-  for (auto* f : {&on_time, &late}) f->on_fix(0, 0, 0, 0, diag_cov(0.02, 0.02));
+  for (auto* f : {&on_time, &late}) {
+    f->on_fix(0, 0, 0, 0, diag_cov(0.02, 0.02));
+  }
   const Nanos capture = 3 * kSec + 3 * kMs;  // between two inputs
   const auto fix = diag_cov(0.01, 0.01);
   te::FixResult r_on{}, r_late{};
   for (int i = 1; i <= 400; ++i) {
-    const Nanos t = i * 10 * kMs;
-    for (auto* f : {&on_time, &late}) f->on_tracks(t, 2.2, 2.0);
+    const Nanos t = kMs * 10 * i;
+    for (auto* f : {&on_time, &late}) {
+      f->on_tracks(t, 2.2, 2.0);
+    }
     // The on-time filter sees the fix in stamp order (before the gyro at t + 4 ms).
-    if (t == capture - 3 * kMs) r_on = on_time.on_fix(capture, 0.33, 0.02, -0.05, fix);
-    for (auto* f : {&on_time, &late}) f->on_gyro(t + 4 * kMs, -0.012);
+    if (t == capture - 3 * kMs) {
+      r_on = on_time.on_fix(capture, 0.33, 0.02, -0.05, fix);
+    }
+    for (auto* f : {&on_time, &late}) {
+      f->on_gyro(t + 4 * kMs, -0.012);
+    }
     // The late one gets it 250 ms after its capture.
-    if (t == capture - 3 * kMs + 250 * kMs) r_late = late.on_fix(capture, 0.33, 0.02, -0.05, fix);
+    if (t == capture - 3 * kMs + 250 * kMs) {
+      r_late = late.on_fix(capture, 0.33, 0.02, -0.05, fix);
+    }
   }
   EXPECT_EQ(r_on.status, FixStatus::Accepted);
   EXPECT_EQ(r_late.status, FixStatus::Accepted);
@@ -135,8 +151,8 @@ TEST(TrackEkf, LateFixEqualsOnTimeFix) {
   te::TrackEkf none(vehicle(), p);
   none.on_fix(0, 0, 0, 0, diag_cov(0.02, 0.02));
   for (int i = 1; i <= 400; ++i) {
-    none.on_tracks(i * 10 * kMs, 2.2, 2.0);
-    none.on_gyro(i * 10 * kMs + 4 * kMs, -0.012);
+    none.on_tracks(kMs * 10 * i, 2.2, 2.0);
+    none.on_gyro(kMs * 10 * i + 4 * kMs, -0.012);
   }
   EXPECT_GT(std::abs(none.estimate().x_m - late.estimate().x_m), 1e-3);
 }
@@ -144,15 +160,19 @@ TEST(TrackEkf, LateFixEqualsOnTimeFix) {
 TEST(TrackEkf, OutOfOrderOdometryEqualsInOrder) {
   te::EkfParams p;
   te::TrackEkf a(vehicle(), p), b(vehicle(), p);
-  for (auto* f : {&a, &b}) f->on_fix(0, 0, 0, 0, diag_cov(0.02, 0.02));
+  for (auto* f : {&a, &b}) {
+    f->on_fix(0, 0, 0, 0, diag_cov(0.02, 0.02));
+  }
   for (int i = 1; i <= 50; ++i) {
-    a.on_tracks(i * 10 * kMs, 2, 2.5);
-    a.on_gyro(i * 10 * kMs, 0.05);
+    a.on_tracks(kMs * 10 * i, 2, 2.5);
+    a.on_gyro(kMs * 10 * i, 0.05);
   }
   // b gets each pair swapped and the gyro stream one sample late.
   for (int i = 1; i <= 50; ++i) {
-    b.on_tracks(i * 10 * kMs, 2, 2.5);
-    if (i > 1) b.on_gyro((i - 1) * 10 * kMs, 0.05);
+    b.on_tracks(kMs * 10 * i, 2, 2.5);
+    if (i > 1) {
+      b.on_gyro(kMs * 10 * (i - 1), 0.05);
+    }
   }
   b.on_gyro(500 * kMs, 0.05);
   EXPECT_GT(b.stats().replays, 40);

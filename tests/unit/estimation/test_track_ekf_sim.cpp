@@ -84,18 +84,23 @@ Outcome run(const Scenario& sc) {
                   wr + sc.encoder_noise_rad_s * n01(rng));
       f.on_gyro(t, rate + sc.bias_rad_s + sc.gyro_noise_rad_s * n01(rng));
     }
-    if (t % fix_period == 0)
+    if (t % fix_period == 0) {
       pending.push_back({t, t + latency, x + sc.fix_pos_std_m * n01(rng),
                          y + sc.fix_pos_std_m * n01(rng),
                          te::wrap_angle(yaw + sc.fix_yaw_std_rad * n01(rng))});
+    }
     while (!pending.empty() && pending.front().deliver <= t) {
       const Pending& p = pending.front();
       const te::FixResult res = f.on_fix(p.capture, p.x, p.y, p.yaw, fix_cov);
       if (res.status == te::FixStatus::Accepted) {
         ++o.accepted;
-        if (ts > sc.settle_s) nis_sum += res.nis;
+        if (ts > sc.settle_s) {
+          nis_sum += res.nis;
+        }
       }
-      if (res.status == te::FixStatus::RejectedGate) ++o.gated;
+      if (res.status == te::FixStatus::RejectedGate) {
+        ++o.gated;
+      }
       pending.pop_front();
     }
     if (ts > sc.settle_s && t % (100 * kMs) == 0) {

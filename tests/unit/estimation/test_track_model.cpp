@@ -75,8 +75,9 @@ TEST(TrackModel, JacobianMatchesFiniteDifferences) {
     xp(j) += h;
     xm(j) -= h;
     const StateVector d = (te::propagate(xp, wl, wr, dt, v) - te::propagate(xm, wl, wr, dt, v));
-    for (int i = 0; i < te::kStateSize; ++i)
+    for (int i = 0; i < te::kStateSize; ++i) {
       EXPECT_NEAR(F(i, j), d(i) / (2 * h), 1e-8) << "F(" << i << "," << j << ")";
+    }
   }
 }
 

@@ -1,0 +1,81 @@
+// tp::config — what each trackpilot process reads from its parameter files, declared once here
+// so the DDS services and the in-process simulation (sim/sil) run with the same parameters,
+// names, bounds and cross-checks.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "control/control_presets.hpp"
+#include "control/slip_curve.hpp"
+#include "control/track_speed_controller.hpp"
+#include "drive/command_gate.hpp"
+#include "estimation/ekf_params.hpp"
+#include "guidance/executor.hpp"
+#include "guidance/los.hpp"
+#include "params/params.hpp"
+#include "vehicle/vehicle_params.hpp"
+
+namespace tp::config {
+
+/// Sections of the shared per-host parameter file, one or more per process.
+const std::vector<std::string>& known_sections();
+
+/// A path from a parameter file: absolute as it is, relative against `base_dir`.
+std::string resolve_path(const std::string& path, const std::string& base_dir);
+
+struct ControlConfig {
+  tp::vehicle::VehicleParams vehicle;
+  tp::control::ControllerParams controller;
+  std::string preset = "trackpilot";
+  std::string slip_curve_file = "slip_curve_plant.yaml";
+  double rate_hz = 20.0;
+  double nav_timeout_s = 0.5;
+  double reference_timeout_s = 0.5;
+
+  void declare(tp::params::Registry& r);
+  /// Applies the preset (refusing gains also set one by one), loads the slip curve (relative to
+  /// base_dir) and checks everything. Throws tp::params::ParamError with the reason.
+  void validate(const std::string& base_dir);
+  /// The loaded curve (after validate()).
+  const tp::control::SlipCurve& curve() const { return *curve_; }
+
+ private:
+  tp::control::ControlGains declared_gains_;
+  std::optional<tp::control::SlipCurve> curve_;
+};
+
+struct GuidanceConfig {
+  tp::guidance::GuidanceParams guidance;
+  tp::guidance::ExecutorParams executor;
+  double rate_hz = 20.0;
+  double nav_timeout_s = 0.5;
+
+  void declare(tp::params::Registry& r);
+  void validate() const;
+};
+
+struct FusionConfig {
+  tp::vehicle::VehicleParams vehicle;
+  tp::estimation::EkfParams ekf;
+  double rate_hz = 50.0;
+  double fix_warn_s = 5.0;
+
+  void declare(tp::params::Registry& r);
+  void validate() const;
+};
+
+struct MotorIoConfig {
+  tp::drive::DriveLimits limits;
+  double rate_hz = 100.0;
+  double status_timeout_s = 1.0;
+  double feedback_timeout_s = 0.5;
+  std::string driver = "sim";
+
+  void declare(tp::params::Registry& r);
+  void validate() const;
+};
+
+
+}  // namespace tp::config

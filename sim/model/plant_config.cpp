@@ -1,0 +1,32 @@
+#include "sim/model/plant_config.hpp"
+
+#include <cmath>
+
+namespace tp::sim {
+
+using tp::params::require;
+
+void PlantConfig::declare(tp::params::Registry& r) {
+  plant.declare(r, "");
+  sensors.declare(r, "sensors.");
+  r.add("plant.rate_hz", &rate_hz, "Hz", 1000, 20000, "integration rate of the vehicle model")
+      .add("plant.clock_period_s", &clock_period_s, "s", 0.001, 0.05,
+           "simulation time between bus clock samples")
+      .add("plant.truth_rate_hz", &truth_rate_hz, "Hz", 1, 1000, "truth publication rate")
+      .add("plant.real_time_factor", &real_time_factor, "-", 0.1, 100,
+           "simulated seconds per wall second")
+      .add("plant.drive_timeout_s", &drive_timeout_s, "s", 0.01, 10,
+           "the drivers' own watchdog: no MotorDrive for this long disables the motors")
+      .add("plant.start_x_m", &start_x_m, "m", -1e4, 1e4, "start position x, world frame")
+      .add("plant.start_y_m", &start_y_m, "m", -1e4, 1e4, "start position y, world frame")
+      .add("plant.start_yaw_rad", &start_yaw_rad, "rad", -M_PI, M_PI, "start heading");
+}
+
+void PlantConfig::validate() const {
+  plant.validate();
+  sensors.validate();
+  require(clock_period_s * rate_hz >= 1.0 - 1e-9,
+          "plant: clock_period_s is shorter than one integration step");
+}
+
+}  // namespace tp::sim

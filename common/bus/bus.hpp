@@ -102,6 +102,16 @@ class MatchCounter {
 template <class T>
 class Writer {
  public:
+  Writer() = default;
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+  /// Deletes the DDS writer before its listener, so no callback reaches a freed listener.
+  ~Writer() {
+    if (writer_) {
+      writer_->set_listener(nullptr);
+      publisher_->delete_datawriter(writer_);
+    }
+  }
   /// Publish `msg`, filling vehicle_id, seq and stamp (unless stamp_ns >= 0 is given).
   bool publish(T& msg, time::Nanos stamp_ns) {
     msg.vehicle_id(vehicle_id_);
@@ -124,6 +134,7 @@ class Writer {
     }
   };
   dds::DataWriter* writer_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
   std::string vehicle_id_;
   std::uint32_t seq_ = 0;
   std::shared_ptr<MatchCounter> matches_ = std::make_shared<MatchCounter>();
@@ -135,6 +146,16 @@ class Writer {
 template <class T>
 class Reader {
  public:
+  Reader() = default;
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+  /// Deletes the DDS reader before its listener, so no callback reaches a freed listener.
+  ~Reader() {
+    if (reader_) {
+      reader_->set_listener(nullptr);
+      subscriber_->delete_datareader(reader_);
+    }
+  }
   /// All samples received since the last take(), oldest first.
   std::vector<T> take() {
     std::vector<T> out;
@@ -172,6 +193,7 @@ class Reader {
     }
   };
   dds::DataReader* reader_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
   std::optional<T> last_;
   std::shared_ptr<MatchCounter> matches_ = std::make_shared<MatchCounter>();
   std::unique_ptr<Listener> listener_;
@@ -192,6 +214,7 @@ class Bus {
   std::unique_ptr<Writer<T>> writer(const std::string& topic_name, const std::string& qos_class) {
     auto w = std::make_unique<Writer<T>>();
     w->vehicle_id_ = options_.vehicle_id;
+    w->publisher_ = publisher_;
     w->listener_ = std::make_unique<typename Writer<T>::Listener>();
     w->listener_->m = w->matches_;
     dds::Topic* t = topic<T>(topic_name);
@@ -209,6 +232,7 @@ class Bus {
                                     bool wake = true,
                                     std::function<void(dds::DataReader*)> hook = {}) {
     auto r = std::make_unique<Reader<T>>();
+    r->subscriber_ = subscriber_;
     r->listener_ = std::make_unique<typename Reader<T>::Listener>();
     r->listener_->m = r->matches_;
     r->listener_->notifier = wake ? &notifier_ : nullptr;

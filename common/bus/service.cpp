@@ -89,18 +89,31 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
   return 0;
 }
 
-HealthReporter::HealthReporter(Bus& bus, std::string service)
+HealthReporter::HealthReporter(Bus& bus, std::string service, double hold_s)
     : writer_(bus.writer<msg::Health>(topic::kHealth, qos::kDiagnostics)),
-      service_(std::move(service)) {}
+      service_(std::move(service)),
+      hold_ns_(time::from_seconds(hold_s)) {}
 
 void HealthReporter::set(std::uint8_t state, const std::string& error) {
-  if (state != state_ || error != error_) changed_ = true;
-  state_ = state;
-  error_ = error.substr(0, 255);
+  wanted_state_ = state;
+  wanted_error_ = error.substr(0, 255);
 }
 
 void HealthReporter::step(time::Nanos now) {
   ++steps_;
+  const bool problem = wanted_state_ == msg::HEALTH_WARN || wanted_state_ == msg::HEALTH_ERROR;
+  const bool holding = (state_ == msg::HEALTH_WARN || state_ == msg::HEALTH_ERROR) &&
+                       now - raised_ < hold_ns_;
+  // A problem replaces whatever is shown unless a worse one is being held; anything else waits
+  // for the hold to run out.
+  const bool take = wanted_state_ == msg::HEALTH_STOPPED ||
+                    (problem ? !(holding && wanted_state_ < state_) : !holding);
+  if (take && (wanted_state_ != state_ || wanted_error_ != error_)) {
+    state_ = wanted_state_;
+    error_ = wanted_error_;
+    changed_ = true;
+  }
+  if (problem && take) raised_ = now;
   if (changed_ || now >= next_) publish_now(now);
 }
 

@@ -43,10 +43,12 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
                 const std::function<void(ServiceContext&)>& body);
 
 /// Publishes this service's Health at 1 Hz of bus time, and at once on a change of state.
+/// A warning or error is held for at least `hold_s` of bus time after it was last raised, so a
+/// one-step problem (a rejected message) is seen by a monitor and not overwritten at once.
 class HealthReporter {
  public:
-  HealthReporter(Bus& bus, std::string service);
-  /// state: one of tp::msg::HEALTH_*; `error` empty when none.
+  HealthReporter(Bus& bus, std::string service, double hold_s = 2.0);
+  /// The state this step found: one of tp::msg::HEALTH_*; `error` empty when none.
   void set(std::uint8_t state, const std::string& error = "");
   /// Call once per loop step with the bus time.
   void step(time::Nanos now);
@@ -55,8 +57,9 @@ class HealthReporter {
  private:
   std::unique_ptr<Writer<msg::Health>> writer_;
   std::string service_;
-  std::uint8_t state_ = 0;
-  std::string error_;
+  std::uint8_t state_ = 0, wanted_state_ = 0;
+  std::string error_, wanted_error_;
+  time::Nanos hold_ns_, raised_ = 0;
   bool changed_ = true;
   time::Nanos next_ = 0;
   std::uint64_t steps_ = 0;

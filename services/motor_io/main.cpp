@@ -56,7 +56,12 @@ class MotorIoNode {
       if (c.vehicle_id().to_string() != ctx_.bus.vehicle_id() || !gate_.armed()) continue;
       const double l = c.active() ? c.left_rad_s() : 0.0, r = c.active() ? c.right_rad_s() : 0.0;
       const auto verdict = gate_.on_command(l, r, tp::time::to_seconds(c.hdr().stamp_ns()));
-      if (!verdict.accepted) problem = "command rejected: " + verdict.reason;
+      if (!verdict.accepted) {
+        problem = "command rejected: " + verdict.reason;
+        if (++rejected_ % 100 == 1) {
+          std::cerr << "motor_io: " << problem << " (" << rejected_ << " so far)\n";
+        }
+      }
     }
     // Limits and failsafes, then the drivers.
     const auto out = gate_.step(now_s, dt > 0 ? dt : 1.0 / p_.rate_hz);
@@ -104,6 +109,7 @@ class MotorIoNode {
   std::unique_ptr<tp::bus::Writer<tp::msg::TrackOdometry>> odo_w_;
   std::unique_ptr<tp::bus::Writer<tp::msg::YawRate>> yaw_w_;
   bool status_armed_ = false;
+  long rejected_ = 0;
   tp::time::Nanos status_stamp_ = -1, last_feedback_ = -1, last_ = -1;
 };
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 #include <thread>
+#include <unistd.h>
 
 #include "bus/mission_convert.hpp"
 #include "bus/topics.hpp"
@@ -43,7 +44,11 @@ struct Station::Impl {
   std::unique_ptr<bus::Reader<msg::GuidanceReference>> ref_r;
   std::unique_ptr<bus::Reader<msg::PlantTruth>> truth_r;
   std::map<std::string, msg::Health> health;
-  std::uint32_t next_command_id = 1;
+  // Ids differ between station runs (several may talk to one vehicle over a mission), so an
+  // answer to an earlier run's command is never taken for ours.
+  std::uint32_t next_command_id = static_cast<std::uint32_t>(
+      (std::chrono::system_clock::now().time_since_epoch().count() ^ (::getpid() << 16)) &
+      0x3fffffff) | 1u;
 
   Impl(bus::ServiceContext& c, const StationParams& params) : ctx(c), p(params) {
     auto& b = ctx.bus;
@@ -116,14 +121,14 @@ struct Station::Impl {
   /// Sends a command and waits for guidance to answer it; prints the refusal reason.
   bool command_and_wait(std::uint8_t command, const std::string& mission_id) {
     const std::uint32_t id = send(command, mission_id);
-    auto s = wait_status([&](const msg::PathStatus& st) { return st.last_command_id() >= id; },
+    auto s = wait_status([&](const msg::PathStatus& st) { return st.last_command_id() == id; },
                          p.answer_timeout_s);
     if (!s) {
       std::cerr << "station: no answer to '" << bus::command_name(command) << "' within "
                 << p.answer_timeout_s << " s\n";
       return false;
     }
-    if (s->last_command_id() != id || !s->last_command_accepted()) {
+    if (!s->last_command_accepted()) {
       std::cerr << "station: '" << bus::command_name(command) << "' refused: " << s->reason().to_string() << "\n";
       return false;
     }

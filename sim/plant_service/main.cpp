@@ -66,7 +66,7 @@ class PlantNode {
       }
     }
     health_.set(tp::msg::HEALTH_STOPPED);
-    health_.publish_now(t);
+    health_.step(t);
   }
 
  private:

@@ -1,0 +1,6 @@
+find_package(nlohmann_json REQUIRED)
+tp_add_gtest(NAME test_system_stack LABEL system TIMEOUT 600
+             SOURCES test_system_stack.cpp stack.cpp LIBS tp_bus nlohmann_json::nlohmann_json)
+# The processes need the binaries; the tests run one at a time (each starts six processes).
+add_dependencies(test_system_stack tp-plant tp-motor-io tp-fusion tp-guidance tp-control tp-station)
+set_tests_properties(test_system_stack PROPERTIES RUN_SERIAL TRUE)

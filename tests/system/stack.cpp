@@ -1,0 +1,152 @@
+#include "stack.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace tp::systest {
+namespace {
+std::atomic<int> g_counter{0};
+}
+
+std::string source_dir() {
+  const char* s = std::getenv("TP_SOURCE_DIR");
+  return s ? s : ".";
+}
+std::string bin_dir() {
+  const char* b = std::getenv("TP_BUILD_DIR");
+  return std::string(b ? b : "build") + "/bin";
+}
+
+Process::Process(const std::string& name, const std::vector<std::string>& argv,
+                 const std::string& log)
+    : name_(name), log_(log) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_ = fork();
+  if (pid_ < 0) throw std::runtime_error("fork failed");
+  if (pid_ == 0) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+    }
+    execv(args[0], args.data());
+    _exit(127);
+  }
+}
+
+Process::~Process() { terminate(); }
+
+bool Process::alive() { return !wait(std::chrono::milliseconds(0)).has_value(); }
+
+std::optional<int> Process::wait(std::chrono::milliseconds timeout) {
+  if (status_) return status_;
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  do {
+    int st = 0;
+    const pid_t r = waitpid(pid_, &st, WNOHANG);
+    if (r == pid_) {
+      status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      return status_;
+    }
+    if (timeout.count() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  } while (std::chrono::steady_clock::now() < until);
+  return std::nullopt;
+}
+
+void Process::terminate() {
+  if (status_ || pid_ <= 0) return;
+  ::kill(pid_, SIGTERM);
+  if (!wait(std::chrono::seconds(3))) {
+    ::kill(pid_, SIGKILL);
+    wait(std::chrono::seconds(2));
+  }
+}
+
+void Process::kill_now() {
+  if (status_ || pid_ <= 0) return;
+  ::kill(pid_, SIGKILL);
+  wait(std::chrono::seconds(2));
+}
+
+Stack::Stack(const std::string& test_name, const std::string& start_mission, double rtf,
+             const std::vector<std::string>& extra_sets) {
+  // A unique domain per test and process: other DDS traffic may share the machine.
+  domain_ = 20 + (getpid() * 7 + g_counter++ * 13) % 200;
+  dir_ = std::filesystem::temp_directory_path().string() + "/tp-systest-" + test_name + "-" +
+         std::to_string(getpid());
+  std::filesystem::create_directories(dir_);
+  const std::string bin = bin_dir();
+  auto start = [&](const std::string& name, const std::string& exe, std::vector<std::string> extra) {
+    std::vector<std::string> argv{bin + "/" + exe};
+    for (const auto& a : common_args()) argv.push_back(a);
+    for (const auto& a : extra) argv.push_back(a);
+    for (const auto& s : extra_sets) {
+      argv.push_back("--set");
+      argv.push_back(s);
+    }
+    procs_[name] = std::make_unique<Process>(name, argv, dir_ + "/" + name + ".log");
+  };
+  // --set values apply to every process that declares them; others would reject them, so
+  // extra_sets must name parameters every process declares, or be empty.
+  start("plant", "tp-plant", {"--rtf", std::to_string(rtf), "--start-from", start_mission});
+  start("motor_io", "tp-motor-io", {});
+  start("fusion", "tp-fusion", {});
+  start("guidance", "tp-guidance", {});
+  start("control", "tp-control", {});
+}
+
+std::vector<std::string> Stack::common_args() const {
+  const std::string d = source_dir() + "/deploy";
+  return {"--domain", std::to_string(domain_), "--profile", d + "/dds/trackpilot.xml",
+          "--config", d + "/config/vehicle.yaml", "--config", d + "/config/sim.yaml",
+          "--vehicle-id", "tp1"};
+}
+
+int Stack::station(const std::vector<std::string>& args, std::chrono::seconds timeout) {
+  std::vector<std::string> argv{bin_dir() + "/tp-station"};
+  for (const auto& a : args) argv.push_back(a);
+  for (const auto& a : common_args()) argv.push_back(a);
+  Process p("station", argv, dir_ + "/station.log");
+  const auto rc = p.wait(timeout);
+  if (!rc) {
+    p.terminate();
+    return -1;
+  }
+  return *rc;
+}
+
+std::vector<std::string> Stack::dead() {
+  std::vector<std::string> out;
+  for (auto& [name, p] : procs_) {
+    if (!p->alive()) out.push_back(name);
+  }
+  return out;
+}
+
+std::string Stack::tail(const std::string& path, int lines) {
+  std::ifstream f(path);
+  std::deque<std::string> last;
+  std::string line;
+  while (std::getline(f, line)) {
+    last.push_back(line);
+    if (static_cast<int>(last.size()) > lines) last.pop_front();
+  }
+  std::ostringstream o;
+  for (const auto& l : last) o << "  " << l << "\n";
+  return o.str();
+}
+
+}  // namespace tp::systest

@@ -1,0 +1,63 @@
+// Starts trackpilot's processes for system tests: each a real child process on its own DDS
+// domain, logs in a per-test folder, all stopped (SIGTERM, then SIGKILL) when the test ends.
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tp::systest {
+
+std::string source_dir();
+std::string bin_dir();
+
+class Process {
+ public:
+  Process(const std::string& name, const std::vector<std::string>& argv, const std::string& log);
+  ~Process();
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+  bool alive();
+  /// Waits for exit up to `timeout`; returns the exit code (128 + signal), or nullopt.
+  std::optional<int> wait(std::chrono::milliseconds timeout);
+  void terminate();  ///< SIGTERM, then SIGKILL after 3 s
+  void kill_now();   ///< SIGKILL (a crash, as far as the others can tell)
+  const std::string& name() const { return name_; }
+  const std::string& log() const { return log_; }
+
+ private:
+  std::string name_, log_;
+  pid_t pid_ = -1;
+  std::optional<int> status_;
+};
+
+/// The simulated vehicle stack: plant, motor_io, fusion, guidance, control.
+class Stack {
+ public:
+  /// `start_mission` places the plant at that mission's start pose.
+  Stack(const std::string& test_name, const std::string& start_mission, double rtf,
+        const std::vector<std::string>& extra_sets = {});
+  int domain() const { return domain_; }
+  const std::string& dir() const { return dir_; }
+  /// Common options every process gets (domain, profile, configs, vehicle id).
+  std::vector<std::string> common_args() const;
+  Process& proc(const std::string& name) { return *procs_.at(name); }
+  /// Runs tp-station with `args` (after the common options) and waits; returns its exit code.
+  int station(const std::vector<std::string>& args, std::chrono::seconds timeout);
+  /// Names of processes that are not running any more.
+  std::vector<std::string> dead();
+  /// Last `lines` lines of a process log, for failure messages.
+  static std::string tail(const std::string& path, int lines = 15);
+
+ private:
+  int domain_;
+  std::string dir_;
+  std::map<std::string, std::unique_ptr<Process>> procs_;
+};
+
+}  // namespace tp::systest

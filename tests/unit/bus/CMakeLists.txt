@@ -1,0 +1,7 @@
+# Needs the Fast DDS bus (TP_BUILD_DDS=ON).
+if(TARGET tp_bus)
+  tp_add_gtest(NAME test_bus_convert LABEL unit TIMEOUT 30
+    SOURCES test_mission_convert.cpp LIBS tp_bus)
+  tp_add_gtest(NAME test_bus_dds LABEL unit TIMEOUT 30
+    SOURCES test_bus_dds.cpp LIBS tp_bus)
+endif()

@@ -1,11 +1,11 @@
 #include "bus/bus.hpp"
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <msg/driveTypeObject.h>
 #include <msg/headerTypeObject.h>
 #include <msg/missionTypeObject.h>
 #include <msg/navTypeObject.h>
 #include <msg/systemTypeObject.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <mutex>
 

@@ -2,6 +2,8 @@
 //
 // A Bus is one DomainParticipant created from the XML profile file; it hands out typed Writers
 // and Readers whose QoS come from the profile's per-class data_writer/data_reader profiles.
+// Lifetime: every Writer, Reader and BusClock must be destroyed before the Bus that made it
+// (declare the Bus first); each deletes its own DDS entity.
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -112,7 +114,7 @@ class Writer {
       publisher_->delete_datawriter(writer_);
     }
   }
-  /// Publish `msg`, filling vehicle_id, seq and stamp (unless stamp_ns >= 0 is given).
+  /// Publish `msg`, filling vehicle_id, the next seq and `stamp_ns` [ns, bus clock].
   bool publish(T& msg, time::Nanos stamp_ns) {
     msg.vehicle_id(vehicle_id_);
     msg.hdr().seq(++seq_);
@@ -128,8 +130,7 @@ class Writer {
   friend class Bus;
   struct Listener : dds::DataWriterListener {
     std::shared_ptr<MatchCounter> m;
-    void on_publication_matched(dds::DataWriter*,
-                                const dds::PublicationMatchedStatus& s) override {
+    void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
       m->set(s.current_count);
     }
   };
@@ -218,11 +219,12 @@ class Bus {
     w->listener_ = std::make_unique<typename Writer<T>::Listener>();
     w->listener_->m = w->matches_;
     dds::Topic* t = topic<T>(topic_name);
-    w->writer_ = publisher_->create_datawriter_with_profile(
-        t, qos_class + std::string(".writer"), w->listener_.get(),
-        dds::StatusMask::publication_matched());
-    if (!w->writer_) throw BusError("cannot create writer for " + topic_name + " (profile " +
-                                    qos_class + ".writer)");
+    w->writer_ = publisher_->create_datawriter_with_profile(t, qos_class + std::string(".writer"),
+                                                            w->listener_.get(),
+                                                            dds::StatusMask::publication_matched());
+    if (!w->writer_)
+      throw BusError("cannot create writer for " + topic_name + " (profile " + qos_class +
+                     ".writer)");
     return w;
   }
 
@@ -241,8 +243,9 @@ class Bus {
     r->reader_ = subscriber_->create_datareader_with_profile(
         t, qos_class + std::string(".reader"), r->listener_.get(),
         dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
-    if (!r->reader_) throw BusError("cannot create reader for " + topic_name + " (profile " +
-                                    qos_class + ".reader)");
+    if (!r->reader_)
+      throw BusError("cannot create reader for " + topic_name + " (profile " + qos_class +
+                     ".reader)");
     return r;
   }
 

@@ -34,13 +34,22 @@ tp::guidance::Mission from_msg(const msg::Mission& in) {
   m.vehicle_length_m = in.vehicle_length_m();
   m.accept_radius_m = in.accept_radius_m();
   switch (in.law()) {
-    case msg::LAW_PAPER_LOS: m.law = Law::PaperLos; break;
-    case msg::LAW_TANGENT_LOS: m.law = Law::TangentLos; break;
-    default: throw MissionError("mission: unknown law value " + std::to_string(in.law()));
+    case msg::LAW_PAPER_LOS:
+      m.law = Law::PaperLos;
+      break;
+    case msg::LAW_TANGENT_LOS:
+      m.law = Law::TangentLos;
+      break;
+    default:
+      throw MissionError("mission: unknown law value " + std::to_string(in.law()));
   }
   switch (in.link_loss_policy()) {
-    case msg::LINK_LOSS_STOP: m.link_loss = LinkLossPolicy::Stop; break;
-    case msg::LINK_LOSS_CONTINUE: m.link_loss = LinkLossPolicy::Continue; break;
+    case msg::LINK_LOSS_STOP:
+      m.link_loss = LinkLossPolicy::Stop;
+      break;
+    case msg::LINK_LOSS_CONTINUE:
+      m.link_loss = LinkLossPolicy::Continue;
+      break;
     default:
       throw MissionError("mission: unknown link-loss policy " +
                          std::to_string(in.link_loss_policy()));
@@ -52,39 +61,62 @@ tp::guidance::Mission from_msg(const msg::Mission& in) {
 
 const char* mission_state_name(std::uint8_t s) {
   switch (s) {
-    case msg::MS_IDLE: return "idle";
-    case msg::MS_LOADED: return "loaded";
-    case msg::MS_ARMED: return "armed";
-    case msg::MS_RUNNING: return "running";
-    case msg::MS_PAUSED: return "paused";
-    case msg::MS_COMPLETED: return "completed";
-    case msg::MS_ABORTED: return "aborted";
-    case msg::MS_FAILED: return "failed";
-    default: return "unknown";
+    case msg::MS_IDLE:
+      return "idle";
+    case msg::MS_LOADED:
+      return "loaded";
+    case msg::MS_ARMED:
+      return "armed";
+    case msg::MS_RUNNING:
+      return "running";
+    case msg::MS_PAUSED:
+      return "paused";
+    case msg::MS_COMPLETED:
+      return "completed";
+    case msg::MS_ABORTED:
+      return "aborted";
+    case msg::MS_FAILED:
+      return "failed";
+    default:
+      return "unknown";
   }
 }
 
 const char* command_name(std::uint8_t c) {
   switch (c) {
-    case msg::CMD_ARM: return "arm";
-    case msg::CMD_DISARM: return "disarm";
-    case msg::CMD_START: return "start";
-    case msg::CMD_PAUSE: return "pause";
-    case msg::CMD_RESUME: return "resume";
-    case msg::CMD_ABORT: return "abort";
-    case msg::CMD_HEARTBEAT: return "heartbeat";
-    default: return "unknown";
+    case msg::CMD_ARM:
+      return "arm";
+    case msg::CMD_DISARM:
+      return "disarm";
+    case msg::CMD_START:
+      return "start";
+    case msg::CMD_PAUSE:
+      return "pause";
+    case msg::CMD_RESUME:
+      return "resume";
+    case msg::CMD_ABORT:
+      return "abort";
+    case msg::CMD_HEARTBEAT:
+      return "heartbeat";
+    default:
+      return "unknown";
   }
 }
 
 const char* health_name(std::uint8_t s) {
   switch (s) {
-    case msg::HEALTH_STARTING: return "starting";
-    case msg::HEALTH_OK: return "ok";
-    case msg::HEALTH_WARN: return "warn";
-    case msg::HEALTH_ERROR: return "error";
-    case msg::HEALTH_STOPPED: return "stopped";
-    default: return "unknown";
+    case msg::HEALTH_STARTING:
+      return "starting";
+    case msg::HEALTH_OK:
+      return "ok";
+    case msg::HEALTH_WARN:
+      return "warn";
+    case msg::HEALTH_ERROR:
+      return "error";
+    case msg::HEALTH_STOPPED:
+      return "stopped";
+    default:
+      return "unknown";
   }
 }
 

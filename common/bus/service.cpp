@@ -16,7 +16,9 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 std::string g_config_dir = ".";
-void on_signal(int) { g_stop.store(true); }
+void on_signal(int) {
+  g_stop.store(true);
+}
 
 }  // namespace
 
@@ -35,7 +37,8 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
   app.add_option("--participant-profile", bus_opt.participant_profile,
                  "participant profile name in the XML file");
   app.add_option("--vehicle-id", bus_opt.vehicle_id, "vehicle id (the topic instance key)");
-  app.add_option("--config", config_files, "parameter file (YAML); repeat to layer files, later wins")
+  app.add_option("--config", config_files,
+                 "parameter file (YAML); repeat to layer files, later wins")
       ->check(CLI::ExistingFile)
       ->allow_extra_args(false);
   app.add_option("--set", sets, "override a parameter: name=value (repeatable)")
@@ -102,8 +105,8 @@ void HealthReporter::set(std::uint8_t state, const std::string& error) {
 void HealthReporter::step(time::Nanos now) {
   ++steps_;
   const bool problem = wanted_state_ == msg::HEALTH_WARN || wanted_state_ == msg::HEALTH_ERROR;
-  const bool holding = (state_ == msg::HEALTH_WARN || state_ == msg::HEALTH_ERROR) &&
-                       now - raised_ < hold_ns_;
+  const bool holding =
+      (state_ == msg::HEALTH_WARN || state_ == msg::HEALTH_ERROR) && now - raised_ < hold_ns_;
   // A problem replaces whatever is shown unless a worse one is being held; anything else waits
   // for the hold to run out.
   const bool take = wanted_state_ == msg::HEALTH_STOPPED ||
@@ -142,7 +145,9 @@ void run_periodic(time::Clock& clock, time::Nanos period, const std::atomic<bool
   }
 }
 
-const std::string& config_dir() { return g_config_dir; }
+const std::string& config_dir() {
+  return g_config_dir;
+}
 
 double age_s(time::Nanos now, time::Nanos then) {
   if (then < 0) return std::numeric_limits<double>::infinity();

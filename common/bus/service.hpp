@@ -22,7 +22,7 @@ class App;
 namespace tp::bus {
 
 struct ServiceContext {
-  std::string service;            ///< e.g. "guidance"
+  std::string service;  ///< e.g. "guidance"
   Bus& bus;
   time::Clock& clock;
   const std::atomic<bool>& stop;  ///< set by SIGINT/SIGTERM

@@ -15,10 +15,10 @@ namespace tp::bus {
 template <class T>
 struct TypeSupportOf;
 
-#define TP_BUS_TYPE(T)                     \
-  template <>                              \
-  struct TypeSupportOf<tp::msg::T> {       \
-    using type = tp::msg::T##PubSubType;   \
+#define TP_BUS_TYPE(T)                   \
+  template <>                            \
+  struct TypeSupportOf<tp::msg::T> {     \
+    using type = tp::msg::T##PubSubType; \
   }
 
 TP_BUS_TYPE(TrackSpeedCommand);

@@ -8,9 +8,9 @@ namespace tp::config {
 using tp::params::require;
 
 const std::vector<std::string>& known_sections() {
-  static const std::vector<std::string> s = {
-      "vehicle.", "soil.", "motor.", "hose.", "sensors.", "plant.", "guidance.",
-      "control.", "fusion.", "motor_io.", "station."};
+  static const std::vector<std::string> s = {"vehicle.", "soil.",     "motor.",    "hose.",
+                                             "sensors.", "plant.",    "guidance.", "control.",
+                                             "fusion.",  "motor_io.", "station."};
   return s;
 }
 
@@ -23,10 +23,12 @@ void ControlConfig::declare(tp::params::Registry& r) {
   vehicle.declare(r, "vehicle.");
   controller.declare(r, "control.");
   declared_gains_ = controller.gains;
+  declared_inertia_ = controller.model_inertia_kg_m2;
   std::vector<std::string> presets = tp::control::preset_names();
   presets.push_back("custom");
   r.add("control.preset", &preset,
-        "gain set: a named preset, or custom (the control.gains.* values)", presets)
+        "gain set: a named preset, or custom (control.k_v_p ... k_psi and model_inertia_kg_m2)",
+        presets)
       .add("control.slip_curve_file", &slip_curve_file,
            "net force vs slip curve (YAML or CSV), relative to the config file")
       .add("control.rate_hz", &rate_hz, "Hz", 1, 500, "control loop rate")
@@ -38,14 +40,16 @@ void ControlConfig::declare(tp::params::Registry& r) {
 
 void ControlConfig::validate(const std::string& base_dir) {
   vehicle.validate();
-  if (preset != "custom") {
+  if (preset != "custom" && applied_preset_ != preset) {
     const auto& g = controller.gains;
     const auto& d = declared_gains_;
     require(g.k_v_p == d.k_v_p && g.k_v_i == d.k_v_i && g.k_psi_d == d.k_psi_d &&
-                g.k_psi_p == d.k_psi_p && g.k_psi == d.k_psi,
-            "control: gains are set one by one but control.preset is '" + preset +
-                "', which would replace them; set control.preset: custom");
+                g.k_psi_p == d.k_psi_p && g.k_psi == d.k_psi &&
+                controller.model_inertia_kg_m2 == declared_inertia_,
+            "control: gains or model_inertia_kg_m2 are set one by one but control.preset is '" +
+                preset + "', which would replace them; set control.preset: custom");
     tp::control::apply_preset(preset, controller);
+    applied_preset_ = preset;
   }
   controller.validate();
   const std::string path = resolve_path(slip_curve_file, base_dir);

@@ -43,6 +43,8 @@ struct ControlConfig {
 
  private:
   tp::control::ControlGains declared_gains_;
+  double declared_inertia_ = 0;
+  std::string applied_preset_;
   std::optional<tp::control::SlipCurve> curve_;
 };
 
@@ -76,6 +78,5 @@ struct MotorIoConfig {
   void declare(tp::params::Registry& r);
   void validate() const;
 };
-
 
 }  // namespace tp::config

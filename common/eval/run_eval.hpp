@@ -14,10 +14,10 @@ namespace tp::eval {
 
 /// One instant of a run. Desired values are what guidance asked for at that instant.
 struct RunSample {
-  double t_s = 0;              ///< [s] since the mission started
-  double x_m = 0, y_m = 0;     ///< true (or, without truth, estimated) mass-centre position
-  double yaw_rad = 0;          ///< heading
-  double speed_m_s = 0;        ///< forward speed
+  double t_s = 0;           ///< [s] since the mission started
+  double x_m = 0, y_m = 0;  ///< true (or, without truth, estimated) mass-centre position
+  double yaw_rad = 0;       ///< heading
+  double speed_m_s = 0;     ///< forward speed
   double desired_heading_rad = 0;
   double desired_speed_m_s = 0;
   double slip_left = 0, slip_right = 0;
@@ -30,10 +30,10 @@ struct RunSummary {
   double duration_s = 0;
   double max_cross_track_m = 0;  ///< max distance from the path polyline
   double rms_cross_track_m = 0;
-  double max_heading_error_rad = 0;   ///< |psi_d - psi|, excluding the first settle_s
+  double max_heading_error_rad = 0;  ///< |psi_d - psi|, excluding the first settle_s
   double rms_heading_error_rad = 0;
-  double rms_speed_error_m_s = 0;     ///< excluding the first settle_s
-  double max_nav_error_m = 0;         ///< |estimate - truth|
+  double rms_speed_error_m_s = 0;  ///< excluding the first settle_s
+  double max_nav_error_m = 0;      ///< |estimate - truth|
   double path_length_m = 0;
   std::size_t samples = 0;
   double settle_s = 0;  ///< start transient excluded from heading and speed errors

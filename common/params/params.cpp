@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -43,8 +44,8 @@ long parse_long(const std::string& name, const std::string& text) {
 void flatten(const YAML::Node& node, const std::string& prefix,
              std::vector<std::pair<std::string, YAML::Node>>& out) {
   for (const auto& kv : node) {
-    const std::string key = prefix.empty() ? kv.first.as<std::string>()
-                                           : prefix + "." + kv.first.as<std::string>();
+    const std::string key =
+        prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
     if (kv.second.IsMap()) {
       flatten(kv.second, key, out);
     } else {
@@ -63,11 +64,11 @@ Registry& Registry::insert(const std::string& name, Entry e) {
   return *this;
 }
 
-Registry& Registry::add(const std::string& name, double* value, const std::string& unit,
-                        double min, double max, const std::string& doc) {
+Registry& Registry::add(const std::string& name, double* value, const std::string& unit, double min,
+                        double max, const std::string& doc) {
   if (!(*value >= min && *value <= max)) {
-    throw ParamError(name + ": default " + fmt(*value) + " outside [" + fmt(min) + ", " +
-                     fmt(max) + "]");
+    throw ParamError(name + ": default " + fmt(*value) + " outside [" + fmt(min) + ", " + fmt(max) +
+                     "]");
   }
   Entry e;
   e.unit = unit;
@@ -109,13 +110,15 @@ Registry& Registry::add(const std::string& name, bool* value, const std::string&
   e.bounds = "true|false";
   e.doc = doc;
   e.get = [value] { return std::string(*value ? "true" : "false"); };
-  e.set = [name, value](const std::string& t) {
+  e.set = [name, value](const std::string& text) {
+    std::string t = text;
+    std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return std::tolower(c); });
     if (t == "true" || t == "1" || t == "yes" || t == "on") {
       *value = true;
     } else if (t == "false" || t == "0" || t == "no" || t == "off") {
       *value = false;
     } else {
-      throw ParamError(name + ": '" + t + "' is not a boolean");
+      throw ParamError(name + ": '" + text + "' is not a boolean");
     }
   };
   return insert(name, std::move(e));
@@ -125,6 +128,9 @@ Registry& Registry::add(const std::string& name, std::string* value, const std::
                         std::vector<std::string> choices) {
   std::string bounds;
   for (const auto& c : choices) bounds += (bounds.empty() ? "" : "|") + c;
+  if (!choices.empty() && std::find(choices.begin(), choices.end(), *value) == choices.end()) {
+    throw ParamError(name + ": default '" + *value + "' is not one of " + bounds);
+  }
   Entry e;
   e.unit = "-";
   e.bounds = bounds.empty() ? "text" : bounds;
@@ -187,17 +193,20 @@ void Registry::load_yaml_file(const std::string& path,
   }
 }
 
-std::vector<std::string> Registry::names() const { return order_; }
+std::vector<std::string> Registry::names() const {
+  return order_;
+}
 
 std::string Registry::table() const {
   std::ostringstream s;
-  s << std::left << std::setw(36) << "name" << std::setw(12) << "value" << std::setw(12)
-    << "default" << std::setw(10) << "unit" << std::setw(22) << "bounds"
-    << "doc\n";
+  s << std::left << std::setw(40) << "name" << ' ' << std::setw(12) << "value" << ' '
+    << std::setw(12) << "default" << ' ' << std::setw(14) << "unit" << ' ' << std::setw(22)
+    << "bounds" << ' ' << "doc\n";
   for (const auto& name : order_) {
     const Entry& e = entries_.at(name);
-    s << std::left << std::setw(36) << name << std::setw(12) << e.get() << std::setw(12)
-      << e.default_text << std::setw(10) << e.unit << std::setw(22) << e.bounds << e.doc << "\n";
+    s << std::left << std::setw(40) << name << ' ' << std::setw(12) << e.get() << ' '
+      << std::setw(12) << e.default_text << ' ' << std::setw(14) << e.unit << ' ' << std::setw(22)
+      << e.bounds << ' ' << e.doc << "\n";
   }
   return s.str();
 }

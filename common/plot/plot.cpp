@@ -12,7 +12,9 @@
 namespace tp::plot {
 namespace {
 
-cv::Scalar bgr(const Rgb& c) { return cv::Scalar(c.b, c.g, c.r); }
+cv::Scalar bgr(const Rgb& c) {
+  return cv::Scalar(c.b, c.g, c.r);
+}
 
 std::string tick_text(double v, double step) {
   std::ostringstream s;
@@ -51,8 +53,7 @@ Box data_bounds(const Panel& p) {
 
 void draw_panel(cv::Mat& img, const cv::Rect& area, const Panel& p) {
   const int left = 90, right = 20, top = 40, bottom = 60;
-  cv::Rect plot(area.x + left, area.y + top, area.width - left - right,
-                area.height - top - bottom);
+  cv::Rect plot(area.x + left, area.y + top, area.width - left - right, area.height - top - bottom);
   Box b = data_bounds(p);
   if (p.equal_aspect) {
     // Grow the narrower span so one metre is the same number of pixels on both axes.
@@ -87,18 +88,19 @@ void draw_panel(cv::Mat& img, const cv::Rect& area, const Panel& p) {
   cv::rectangle(img, plot, axis, 1);
   cv::putText(img, p.title, {area.x + left, area.y + 26}, font, 0.7, cv::Scalar(0, 0, 0), 2,
               cv::LINE_AA);
-  cv::putText(img, p.x_label, {plot.x + plot.width / 2 - 5 * int(p.x_label.size()),
-                               plot.y + plot.height + 48},
+  cv::putText(img, p.x_label,
+              {plot.x + plot.width / 2 - 5 * int(p.x_label.size()), plot.y + plot.height + 48},
               font, 0.6, axis, 1, cv::LINE_AA);
   cv::Mat ylab(30, std::max(10, 12 * int(p.y_label.size())), CV_8UC3, cv::Scalar(255, 255, 255));
   cv::putText(ylab, p.y_label, {0, 22}, font, 0.6, axis, 1, cv::LINE_AA);
   cv::rotate(ylab, ylab, cv::ROTATE_90_COUNTERCLOCKWISE);
   const int yl_y = std::max(area.y, plot.y + plot.height / 2 - ylab.rows / 2);
-  if (yl_y + ylab.rows <= img.rows) ylab.copyTo(img(cv::Rect(area.x + 4, yl_y, ylab.cols, ylab.rows)));
+  if (yl_y + ylab.rows <= img.rows)
+    ylab.copyTo(img(cv::Rect(area.x + 4, yl_y, ylab.cols, ylab.rows)));
 
   cv::Mat layer = img(plot);
   std::size_t k = 0;
-  int legend_y = plot.y + 20;
+  std::vector<std::pair<std::string, Rgb>> legend;
   for (const auto& s : p.series) {
     const Rgb c = s.auto_color ? palette()[k++ % palette().size()] : s.color;
     const cv::Point2d off(plot.x, plot.y);
@@ -120,11 +122,19 @@ void draw_panel(cv::Mat& img, const cv::Rect& area, const Panel& p) {
       prev = q;
       have_prev = true;
     }
-    if (!s.label.empty()) {
-      const int lx = plot.x + plot.width - 240;
+    if (!s.label.empty()) legend.emplace_back(s.label, c);
+  }
+  // The legend last, on a white box, so no line runs through it.
+  if (!legend.empty()) {
+    const int lx = plot.x + plot.width - 250;
+    cv::rectangle(img, cv::Rect(lx - 8, plot.y + 6, 250, 20 * static_cast<int>(legend.size()) + 8),
+                  cv::Scalar(255, 255, 255), cv::FILLED);
+    cv::rectangle(img, cv::Rect(lx - 8, plot.y + 6, 250, 20 * static_cast<int>(legend.size()) + 8),
+                  cv::Scalar(200, 200, 200), 1);
+    int legend_y = plot.y + 22;
+    for (const auto& [label, c] : legend) {
       cv::line(img, {lx, legend_y - 5}, {lx + 30, legend_y - 5}, bgr(c), 3, cv::LINE_AA);
-      cv::putText(img, s.label, {lx + 38, legend_y}, font, 0.5, cv::Scalar(0, 0, 0), 1,
-                  cv::LINE_AA);
+      cv::putText(img, label, {lx + 38, legend_y}, font, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
       legend_y += 20;
     }
   }
@@ -133,13 +143,14 @@ void draw_panel(cv::Mat& img, const cv::Rect& area, const Panel& p) {
 }  // namespace
 
 const std::vector<Rgb>& palette() {
-  static const std::vector<Rgb> p = {{31, 119, 180}, {214, 39, 40},  {44, 160, 44},
+  static const std::vector<Rgb> p = {{31, 119, 180}, {214, 39, 40},   {44, 160, 44},
                                      {255, 127, 14}, {148, 103, 189}, {140, 86, 75}};
   return p;
 }
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
-  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return {lo};
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return {};
+  if (!(hi > lo)) return {lo};
   const double raw = (hi - lo) / std::max(1, target);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   double step = mag;

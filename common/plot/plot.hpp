@@ -36,7 +36,7 @@ struct Panel {
 void save_png(const std::vector<Panel>& panels, const std::string& path, int width_px = 1000,
               int panel_height_px = 700);
 
-/// "Nice" tick positions covering [lo, hi] (about `target` of them).
+/// "Nice" tick positions covering [lo, hi] (about `target` of them); none for non-finite input.
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
 
 }  // namespace tp::plot

@@ -14,8 +14,12 @@ namespace tp::time {
 /// Nanoseconds on the bus clock (simulation time or system time since the epoch).
 using Nanos = std::int64_t;
 
-constexpr double to_seconds(Nanos ns) { return static_cast<double>(ns) * 1e-9; }
-constexpr Nanos from_seconds(double s) { return static_cast<Nanos>(s * 1e9); }
+constexpr double to_seconds(Nanos ns) {
+  return static_cast<double>(ns) * 1e-9;
+}
+constexpr Nanos from_seconds(double s) {
+  return static_cast<Nanos>(s * 1e9);
+}
 
 class Clock {
  public:

@@ -12,12 +12,12 @@
 namespace tp::vehicle {
 
 struct VehicleParams {
-  double mass_kg = 167.0;          ///< M, Table 1
-  double length_m = 0.9;           ///< L, Table 1 (overall length; LOS distance is K*L)
-  double width_m = 0.75;           ///< B, Table 1
-  double half_gauge_m = 0.275;     ///< b: half the distance between track centre lines
-  double sprocket_radius_m = 0.05; ///< r
-  double track_width_m = 0.2;      ///< width of one track's ground contact
+  double mass_kg = 167.0;              ///< M, Table 1
+  double length_m = 0.9;               ///< L, Table 1 (overall length; LOS distance is K*L)
+  double width_m = 0.75;               ///< B, Table 1
+  double half_gauge_m = 0.275;         ///< b: half the distance between track centre lines
+  double sprocket_radius_m = 0.05;     ///< r
+  double track_width_m = 0.2;          ///< width of one track's ground contact
   double contact_half_length_m = 0.4;  ///< l: half of one track's ground contact length
   /// Yaw inertia used by the plant: a uniform box of M x L x B gives about 19 kg m^2.
   double inertia_kg_m2 = 19.1;

@@ -14,10 +14,12 @@ using ControlServiceParams = tp::config::ControlConfig;
 class ControlNode {
  public:
   ControlNode(tp::bus::ServiceContext& ctx, const ControlServiceParams& p)
-      : ctx_(ctx), p_(p),
+      : ctx_(ctx),
+        p_(p),
         controller_(p.controller, p.vehicle, p.curve()),
         health_(ctx.bus, ctx.service) {
-    nav_r_ = ctx.bus.reader<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState, false);
+    nav_r_ =
+        ctx.bus.reader<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState, false);
     ref_r_ = ctx.bus.reader<tp::msg::GuidanceReference>(tp::bus::topic::kGuidanceReference,
                                                         tp::bus::qos::kState, false);
     cmd_w_ = ctx.bus.writer<tp::msg::TrackSpeedCommand>(tp::bus::topic::kTrackSpeedCommand,
@@ -102,8 +104,10 @@ int main(int argc, char** argv) {
   ControlServiceParams p;
   tp::params::Registry reg;
   p.declare(reg);
-  tp::bus::ServiceSpec spec{"control", "trackpilot track-speed controller (Eq. 12-25)",
-                            [&] { p.validate(tp::bus::config_dir()); }, {}};
+  tp::bus::ServiceSpec spec{"control",
+                            "trackpilot track-speed controller (Eq. 12-25)",
+                            [&] { p.validate(tp::bus::config_dir()); },
+                            {}};
   return tp::bus::run_service(argc, argv, spec, reg, [&](tp::bus::ServiceContext& ctx) {
     ControlNode node(ctx, p);
     node.run();

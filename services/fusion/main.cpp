@@ -21,7 +21,8 @@ class FusionNode {
   FusionNode(tp::bus::ServiceContext& ctx, const FusionServiceParams& p)
       : ctx_(ctx), p_(p), ekf_(p.vehicle, p.ekf), health_(ctx.bus, ctx.service) {
     auto& b = ctx.bus;
-    odo_r_ = b.reader<tp::msg::TrackOdometry>(tp::bus::topic::kTrackOdometry, tp::bus::qos::kSensors, false);
+    odo_r_ = b.reader<tp::msg::TrackOdometry>(tp::bus::topic::kTrackOdometry,
+                                              tp::bus::qos::kSensors, false);
     gyro_r_ = b.reader<tp::msg::YawRate>(tp::bus::topic::kYawRate, tp::bus::qos::kSensors, false);
     fix_r_ = b.reader<tp::msg::PoseFix>(tp::bus::topic::kPoseFix, tp::bus::qos::kSensors, false);
     nav_w_ = b.writer<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState);
@@ -43,9 +44,12 @@ class FusionNode {
   void step(tp::time::Nanos now) {
     std::vector<Sample> in;
     const std::string me = ctx_.bus.vehicle_id();
-    for (auto& m : odo_r_->take()) if (m.vehicle_id().to_string() == me) in.emplace_back(m);
-    for (auto& m : gyro_r_->take()) if (m.vehicle_id().to_string() == me) in.emplace_back(m);
-    for (auto& m : fix_r_->take()) if (m.vehicle_id().to_string() == me) in.emplace_back(m);
+    for (auto& m : odo_r_->take())
+      if (m.vehicle_id().to_string() == me) in.emplace_back(m);
+    for (auto& m : gyro_r_->take())
+      if (m.vehicle_id().to_string() == me) in.emplace_back(m);
+    for (auto& m : fix_r_->take())
+      if (m.vehicle_id().to_string() == me) in.emplace_back(m);
     std::stable_sort(in.begin(), in.end(),
                      [](const Sample& a, const Sample& b) { return stamp_of(a) < stamp_of(b); });
     std::string problem;
@@ -53,7 +57,8 @@ class FusionNode {
       if (const auto* o = std::get_if<tp::msg::TrackOdometry>(&s)) {
         ekf_.on_tracks(o->hdr().stamp_ns(), o->left_rad_s(), o->right_rad_s());
       } else if (const auto* g = std::get_if<tp::msg::YawRate>(&s)) {
-        if (ekf_.on_gyro(g->hdr().stamp_ns(), g->rate_rad_s()) == tp::estimation::InputStatus::Accepted) {
+        if (ekf_.on_gyro(g->hdr().stamp_ns(), g->rate_rad_s()) ==
+            tp::estimation::InputStatus::Accepted) {
           last_gyro_ = g->rate_rad_s();
           last_gyro_stamp_ = g->hdr().stamp_ns();
         }
@@ -95,7 +100,8 @@ class FusionNode {
       health_.set(tp::msg::HEALTH_ERROR, "estimate invalid: no fix for too long");
     } else if (e.time_since_fix_s > p_.fix_warn_s) {
       health_.set(tp::msg::HEALTH_WARN, "no pose fix accepted for " +
-                                            std::to_string(static_cast<int>(e.time_since_fix_s)) + " s");
+                                            std::to_string(static_cast<int>(e.time_since_fix_s)) +
+                                            " s");
     } else if (!problem.empty()) {
       health_.set(tp::msg::HEALTH_WARN, problem);
     } else {

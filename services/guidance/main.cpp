@@ -16,27 +16,42 @@ using GuidanceServiceParams = tp::config::GuidanceConfig;
 std::optional<tp::guidance::Command> to_command(std::uint8_t c) {
   using tp::guidance::Command;
   switch (c) {
-    case tp::msg::CMD_ARM: return Command::Arm;
-    case tp::msg::CMD_DISARM: return Command::Disarm;
-    case tp::msg::CMD_START: return Command::Start;
-    case tp::msg::CMD_PAUSE: return Command::Pause;
-    case tp::msg::CMD_RESUME: return Command::Resume;
-    case tp::msg::CMD_ABORT: return Command::Abort;
-    default: return std::nullopt;
+    case tp::msg::CMD_ARM:
+      return Command::Arm;
+    case tp::msg::CMD_DISARM:
+      return Command::Disarm;
+    case tp::msg::CMD_START:
+      return Command::Start;
+    case tp::msg::CMD_PAUSE:
+      return Command::Pause;
+    case tp::msg::CMD_RESUME:
+      return Command::Resume;
+    case tp::msg::CMD_ABORT:
+      return Command::Abort;
+    default:
+      return std::nullopt;
   }
 }
 
 std::uint8_t to_msg_state(tp::guidance::State s) {
   using tp::guidance::State;
   switch (s) {
-    case State::Idle: return tp::msg::MS_IDLE;
-    case State::Loaded: return tp::msg::MS_LOADED;
-    case State::Armed: return tp::msg::MS_ARMED;
-    case State::Running: return tp::msg::MS_RUNNING;
-    case State::Paused: return tp::msg::MS_PAUSED;
-    case State::Completed: return tp::msg::MS_COMPLETED;
-    case State::Aborted: return tp::msg::MS_ABORTED;
-    case State::Failed: return tp::msg::MS_FAILED;
+    case State::Idle:
+      return tp::msg::MS_IDLE;
+    case State::Loaded:
+      return tp::msg::MS_LOADED;
+    case State::Armed:
+      return tp::msg::MS_ARMED;
+    case State::Running:
+      return tp::msg::MS_RUNNING;
+    case State::Paused:
+      return tp::msg::MS_PAUSED;
+    case State::Completed:
+      return tp::msg::MS_COMPLETED;
+    case State::Aborted:
+      return tp::msg::MS_ABORTED;
+    case State::Failed:
+      return tp::msg::MS_FAILED;
   }
   return tp::msg::MS_IDLE;
 }
@@ -46,7 +61,8 @@ class GuidanceNode {
   GuidanceNode(tp::bus::ServiceContext& ctx, const GuidanceServiceParams& p)
       : ctx_(ctx), p_(p), exec_(p.guidance, p.executor), health_(ctx.bus, ctx.service) {
     auto& b = ctx.bus;
-    mission_r_ = b.reader<tp::msg::Mission>(tp::bus::topic::kMission, tp::bus::qos::kMission, false);
+    mission_r_ =
+        b.reader<tp::msg::Mission>(tp::bus::topic::kMission, tp::bus::qos::kMission, false);
     cmd_r_ = b.reader<tp::msg::MissionCommand>(tp::bus::topic::kMissionCommand,
                                                tp::bus::qos::kCommands, false);
     nav_r_ = b.reader<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState, false);
@@ -128,19 +144,19 @@ class GuidanceNode {
     st.los_point().y_m(out.status.los.y_m);
     st.last_command_id(last_command_id_);
     st.last_command_accepted(last_accepted_);
-    const std::string why = !reason_.empty() ? reason_
-                            : (out.state == tp::guidance::State::Failed ||
-                               out.state == tp::guidance::State::Paused)
-                                ? exec_.reason()
-                                : "";
+    const std::string why =
+        !reason_.empty() ? reason_
+        : (out.state == tp::guidance::State::Failed || out.state == tp::guidance::State::Paused)
+            ? exec_.reason()
+            : "";
     st.reason(why.substr(0, 127));
     status_w_->publish(st, now);
 
     // Paused or failed by itself (navigation or link lost), not by the operator: warn.
     const std::string& why_state = exec_.reason();
-    const bool self_stopped = (out.state == tp::guidance::State::Paused ||
-                               out.state == tp::guidance::State::Failed) &&
-                              (why_state.rfind("nav lost", 0) == 0 || why_state.rfind("link lost", 0) == 0);
+    const bool self_stopped =
+        (out.state == tp::guidance::State::Paused || out.state == tp::guidance::State::Failed) &&
+        (why_state.rfind("nav lost", 0) == 0 || why_state.rfind("link lost", 0) == 0);
     health_.set(self_stopped ? tp::msg::HEALTH_WARN : tp::msg::HEALTH_OK,
                 self_stopped ? why_state : "");
     health_.step(now);
@@ -174,8 +190,8 @@ int main(int argc, char** argv) {
   GuidanceServiceParams p;
   tp::params::Registry reg;
   p.declare(reg);
-  tp::bus::ServiceSpec spec{"guidance", "trackpilot LOS guidance and mission state machine",
-                            [&] { p.validate(); }, {}};
+  tp::bus::ServiceSpec spec{
+      "guidance", "trackpilot LOS guidance and mission state machine", [&] { p.validate(); }, {}};
   return tp::bus::run_service(argc, argv, spec, reg, [&](tp::bus::ServiceContext& ctx) {
     GuidanceNode node(ctx, p);
     node.run();

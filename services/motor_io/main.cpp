@@ -19,14 +19,19 @@ using MotorIoParams = tp::config::MotorIoConfig;
 class MotorIoNode {
  public:
   MotorIoNode(tp::bus::ServiceContext& ctx, const MotorIoParams& p)
-      : ctx_(ctx), p_(p), gate_(p.limits), driver_(ctx.bus, ctx.clock), gyro_(ctx.bus),
+      : ctx_(ctx),
+        p_(p),
+        gate_(p.limits),
+        driver_(ctx.bus, ctx.clock),
+        gyro_(ctx.bus),
         health_(ctx.bus, ctx.service) {
     auto& b = ctx.bus;
     cmd_r_ = b.reader<tp::msg::TrackSpeedCommand>(tp::bus::topic::kTrackSpeedCommand,
                                                   tp::bus::qos::kCommands, false);
-    status_r_ = b.reader<tp::msg::PathStatus>(tp::bus::topic::kPathStatus, tp::bus::qos::kState,
-                                              false);
-    odo_w_ = b.writer<tp::msg::TrackOdometry>(tp::bus::topic::kTrackOdometry, tp::bus::qos::kSensors);
+    status_r_ =
+        b.reader<tp::msg::PathStatus>(tp::bus::topic::kPathStatus, tp::bus::qos::kState, false);
+    odo_w_ =
+        b.writer<tp::msg::TrackOdometry>(tp::bus::topic::kTrackOdometry, tp::bus::qos::kSensors);
     yaw_w_ = b.writer<tp::msg::YawRate>(tp::bus::topic::kYawRate, tp::bus::qos::kSensors);
     health_.set(tp::msg::HEALTH_STARTING);
   }
@@ -47,7 +52,8 @@ class MotorIoNode {
     for (const auto& s : status_r_->take()) {
       if (s.vehicle_id().to_string() != ctx_.bus.vehicle_id()) continue;
       const auto st = s.state();
-      status_armed_ = st == tp::msg::MS_ARMED || st == tp::msg::MS_RUNNING || st == tp::msg::MS_PAUSED;
+      status_armed_ =
+          st == tp::msg::MS_ARMED || st == tp::msg::MS_RUNNING || st == tp::msg::MS_PAUSED;
       status_stamp_ = s.hdr().stamp_ns();
     }
     const bool armed = status_armed_ && tp::bus::age_s(now, status_stamp_) <= p_.status_timeout_s;
@@ -119,8 +125,8 @@ int main(int argc, char** argv) {
   MotorIoParams p;
   tp::params::Registry reg;
   p.declare(reg);
-  tp::bus::ServiceSpec spec{"motor_io", "trackpilot motor I/O: limits, failsafe, drivers",
-                            [&] { p.validate(); }, {}};
+  tp::bus::ServiceSpec spec{
+      "motor_io", "trackpilot motor I/O: limits, failsafe, drivers", [&] { p.validate(); }, {}};
   return tp::bus::run_service(argc, argv, spec, reg, [&](tp::bus::ServiceContext& ctx) {
     MotorIoNode node(ctx, p);
     node.run();

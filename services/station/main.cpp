@@ -16,20 +16,26 @@ int main(int argc, char** argv) {
   CLI::App* upload = nullptr;
   CLI::App* cmd = nullptr;
   CLI::App* monitor = nullptr;
-  tp::bus::ServiceSpec spec{"station", "trackpilot operator station", [&] { params.validate(); },
-                            [&](CLI::App& app) {
-                              run = app.add_subcommand("run", "upload, arm, start and follow a mission to its end");
-                              run->add_option("mission", mission_file, "mission file (YAML)")->required()->check(CLI::ExistingFile);
-                              run->add_option("--out", out_dir, "folder for summary.json, trajectory.csv and plots");
-                              upload = app.add_subcommand("upload", "upload a mission");
-                              upload->add_option("mission", mission_file, "mission file (YAML)")->required()->check(CLI::ExistingFile);
-                              cmd = app.add_subcommand("command", "send one mission command");
-                              cmd->add_option("name", command, "arm|disarm|start|pause|resume|abort")->required()
-                                  ->check(CLI::IsMember({"arm", "disarm", "start", "pause", "resume", "abort"}));
-                              monitor = app.add_subcommand("monitor", "print vehicle state until Ctrl-C");
-                              app.require_subcommand(0, 1);
-                              for (auto* sc : {run, upload, cmd, monitor}) sc->fallthrough();
-                            }};
+  tp::bus::ServiceSpec spec{
+      "station", "trackpilot operator station", [&] { params.validate(); },
+      [&](CLI::App& app) {
+        run = app.add_subcommand("run", "upload, arm, start and follow a mission to its end");
+        run->add_option("mission", mission_file, "mission file (YAML)")
+            ->required()
+            ->check(CLI::ExistingFile);
+        run->add_option("--out", out_dir, "folder for summary.json, trajectory.csv and plots");
+        upload = app.add_subcommand("upload", "upload a mission");
+        upload->add_option("mission", mission_file, "mission file (YAML)")
+            ->required()
+            ->check(CLI::ExistingFile);
+        cmd = app.add_subcommand("command", "send one mission command");
+        cmd->add_option("name", command, "arm|disarm|start|pause|resume|abort")
+            ->required()
+            ->check(CLI::IsMember({"arm", "disarm", "start", "pause", "resume", "abort"}));
+        monitor = app.add_subcommand("monitor", "print vehicle state until Ctrl-C");
+        app.require_subcommand(0, 1);
+        for (auto* sc : {run, upload, cmd, monitor}) sc->fallthrough();
+      }};
   tp::guidance::Mission mission;
   int rc = 0;
   const int svc = tp::bus::run_service(argc, argv, spec, reg, [&](tp::bus::ServiceContext& ctx) {

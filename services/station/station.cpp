@@ -1,5 +1,6 @@
 #include "station/station.hpp"
 
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -7,7 +8,6 @@
 #include <map>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 #include "bus/mission_convert.hpp"
 #include "bus/topics.hpp"
@@ -19,9 +19,12 @@ using namespace std::chrono_literals;
 namespace msg = tp::msg;
 
 void StationParams::declare(tp::params::Registry& r, const std::string& p) {
-  r.add(p + "progress_period_s", &progress_period_s, "s", 0.1, 3600, "bus time between progress lines")
-      .add(p + "heartbeat_period_s", &heartbeat_period_s, "s", 0.05, 60, "bus time between heartbeats")
-      .add(p + "answer_timeout_s", &answer_timeout_s, "s", 0.5, 600, "wall time to wait for an answer")
+  r.add(p + "progress_period_s", &progress_period_s, "s", 0.1, 3600,
+        "bus time between progress lines")
+      .add(p + "heartbeat_period_s", &heartbeat_period_s, "s", 0.05, 60,
+           "bus time between heartbeats")
+      .add(p + "answer_timeout_s", &answer_timeout_s, "s", 0.5, 600,
+           "wall time to wait for an answer")
       .add(p + "run_timeout_factor", &run_timeout_factor, "-", 1.0, 100,
            "give up after this x (path length / mean speed) + 60 s of bus time")
       .add(p + "discovery_timeout_s", &discovery_timeout_s, "s", 1, 600,
@@ -46,9 +49,11 @@ struct Station::Impl {
   std::map<std::string, msg::Health> health;
   // Ids differ between station runs (several may talk to one vehicle over a mission), so an
   // answer to an earlier run's command is never taken for ours.
-  std::uint32_t next_command_id = static_cast<std::uint32_t>(
-      (std::chrono::system_clock::now().time_since_epoch().count() ^ (::getpid() << 16)) &
-      0x3fffffff) | 1u;
+  std::uint32_t next_command_id =
+      static_cast<std::uint32_t>(
+          (std::chrono::system_clock::now().time_since_epoch().count() ^ (::getpid() << 16)) &
+          0x3fffffff) |
+      1u;
 
   Impl(bus::ServiceContext& c, const StationParams& params) : ctx(c), p(params) {
     auto& b = ctx.bus;
@@ -70,8 +75,10 @@ struct Station::Impl {
       const bool changed = it == health.end() || it->second.state() != h.state() ||
                            it->second.last_error().to_string() != h.last_error().to_string();
       if (changed && (h.state() != msg::HEALTH_OK || it != health.end())) {
-        std::cerr << "station: health " << h.service().to_string() << " " << bus::health_name(h.state())
-                  << (h.last_error().to_string().empty() ? "" : ": " + h.last_error().to_string()) << "\n";
+        std::cerr << "station: health " << h.service().to_string() << " "
+                  << bus::health_name(h.state())
+                  << (h.last_error().to_string().empty() ? "" : ": " + h.last_error().to_string())
+                  << "\n";
       }
       health[h.service().to_string()] = h;
     }
@@ -129,7 +136,8 @@ struct Station::Impl {
       return false;
     }
     if (!s->last_command_accepted()) {
-      std::cerr << "station: '" << bus::command_name(command) << "' refused: " << s->reason().to_string() << "\n";
+      std::cerr << "station: '" << bus::command_name(command)
+                << "' refused: " << s->reason().to_string() << "\n";
       return false;
     }
     std::cerr << "station: " << bus::command_name(command) << " accepted (state "
@@ -144,7 +152,8 @@ struct Station::Impl {
     auto s = wait_status(
         [&](const msg::PathStatus& st) {
           return (st.mission_id().to_string() == m.id && st.state() == msg::MS_LOADED) ||
-                 st.reason().to_string().find("mission '" + m.id + "' rejected") != std::string::npos;
+                 st.reason().to_string().find("mission '" + m.id + "' rejected") !=
+                     std::string::npos;
         },
         p.answer_timeout_s);
     if (!s) {
@@ -165,7 +174,9 @@ Station::Station(bus::ServiceContext& ctx, const StationParams& params)
     : impl_(std::make_unique<Impl>(ctx, params)) {}
 Station::~Station() = default;
 
-int Station::upload(const tp::guidance::Mission& mission) { return impl_->upload(mission); }
+int Station::upload(const tp::guidance::Mission& mission) {
+  return impl_->upload(mission);
+}
 
 int Station::command(const std::string& name) {
   static const std::map<std::string, std::uint8_t> names = {
@@ -248,7 +259,9 @@ int Station::run_mission(const tp::guidance::Mission& m, const std::string& out_
       const auto st = status->state();
       if (st == msg::MS_COMPLETED || st == msg::MS_ABORTED || st == msg::MS_FAILED) {
         outcome = bus::mission_state_name(st);
-        if (st != msg::MS_COMPLETED) std::cerr << "station: mission " << outcome << ": " << status->reason().to_string() << "\n";
+        if (st != msg::MS_COMPLETED)
+          std::cerr << "station: mission " << outcome << ": " << status->reason().to_string()
+                    << "\n";
         break;
       }
     }
@@ -272,8 +285,8 @@ int Station::run_mission(const tp::guidance::Mission& m, const std::string& out_
   std::cout << tp::eval::format_summary(summary) << std::endl;
   if (!out_dir.empty()) {
     tp::eval::write_run_files(out_dir, m, samples, summary);
-    std::cout << "station: wrote " << out_dir << "/summary.json, trajectory.csv, trajectory.png, history.png"
-              << std::endl;
+    std::cout << "station: wrote " << out_dir
+              << "/summary.json, trajectory.csv, trajectory.png, history.png" << std::endl;
   }
   return outcome == "completed" ? 0 : 4;
 }
@@ -290,16 +303,17 @@ int Station::monitor() {
     std::ostringstream line;
     line << std::fixed << std::setprecision(2) << "t=" << time::to_seconds(s.now()) << " s";
     if (status) {
-      line << "  " << status->mission_id() << " " << bus::mission_state_name(status->state())
-           << " " << std::setprecision(0) << 100 * status->progress() << "%"
-           << std::setprecision(3) << " xte " << status->cross_track_m() << " m";
+      line << "  " << status->mission_id() << " " << bus::mission_state_name(status->state()) << " "
+           << std::setprecision(0) << 100 * status->progress() << "%" << std::setprecision(3)
+           << " xte " << status->cross_track_m() << " m";
     }
     if (nav) {
       line << std::setprecision(2) << "  pose (" << nav->pose().x_m() << ", " << nav->pose().y_m()
            << ", " << std::setprecision(0) << nav->pose().yaw_rad() * 180 / M_PI << " deg)"
            << (nav->valid() ? "" : " INVALID");
     }
-    for (const auto& [name, h] : s.health) line << "  " << name << ":" << bus::health_name(h.state());
+    for (const auto& [name, h] : s.health)
+      line << "  " << name << ":" << bus::health_name(h.state());
     std::cout << line.str() << std::endl;
   }
   return 0;

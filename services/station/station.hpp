@@ -14,11 +14,11 @@
 namespace tp::station {
 
 struct StationParams {
-  double progress_period_s = 10.0;   ///< bus time between progress lines
-  double heartbeat_period_s = 1.0;   ///< bus time between heartbeats (link-loss policy)
-  double answer_timeout_s = 20.0;    ///< wall time to wait for the vehicle to answer
-  double run_timeout_factor = 3.0;   ///< give up after this x (path length / mean speed) + 60 s
-  double discovery_timeout_s = 20.0; ///< wall time to wait for guidance to appear on the bus
+  double progress_period_s = 10.0;    ///< bus time between progress lines
+  double heartbeat_period_s = 1.0;    ///< bus time between heartbeats (link-loss policy)
+  double answer_timeout_s = 20.0;     ///< wall time to wait for the vehicle to answer
+  double run_timeout_factor = 3.0;    ///< give up after this x (path length / mean speed) + 60 s
+  double discovery_timeout_s = 20.0;  ///< wall time to wait for guidance to appear on the bus
 
   void declare(tp::params::Registry& r, const std::string& prefix = "station.");
   void validate() const;

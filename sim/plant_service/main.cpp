@@ -25,9 +25,11 @@ class PlantNode {
   PlantNode(tp::bus::ServiceContext& ctx, const PlantServiceParams& p)
       : ctx_(ctx), p_(p), plant_(p.plant), sensors_(p.sensors), health_(ctx.bus, ctx.service) {
     auto& b = ctx.bus;
-    drive_r_ = b.reader<tp::msg::MotorDrive>(tp::bus::topic::kMotorDrive, tp::bus::qos::kCommands, false);
+    drive_r_ =
+        b.reader<tp::msg::MotorDrive>(tp::bus::topic::kMotorDrive, tp::bus::qos::kCommands, false);
     clock_w_ = b.writer<tp::msg::Clock>(tp::bus::topic::kClock, tp::bus::qos::kClock);
-    fb_w_ = b.writer<tp::msg::DriveFeedback>(tp::bus::topic::kDriveFeedback, tp::bus::qos::kSensors);
+    fb_w_ =
+        b.writer<tp::msg::DriveFeedback>(tp::bus::topic::kDriveFeedback, tp::bus::qos::kSensors);
     gyro_w_ = b.writer<tp::msg::GyroSample>(tp::bus::topic::kGyroSample, tp::bus::qos::kSensors);
     fix_w_ = b.writer<tp::msg::PoseFix>(tp::bus::topic::kPoseFix, tp::bus::qos::kSensors);
     truth_w_ = b.writer<tp::msg::PlantTruth>(tp::bus::topic::kPlantTruth, tp::bus::qos::kState);
@@ -60,8 +62,8 @@ class PlantNode {
         health_.step(t);
         next_clock += clock_period;
         // Pace: simulated time t should be reached at wall0 + t / rtf.
-        const auto target = wall0 + std::chrono::nanoseconds(
-                                        static_cast<std::int64_t>(t / p_.real_time_factor));
+        const auto target =
+            wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(t / p_.real_time_factor));
         std::this_thread::sleep_until(target);
       }
     }

@@ -43,7 +43,9 @@ struct Every {
   }
 };
 
-Nanos period_of(double rate_hz) { return tp::time::from_seconds(1.0 / rate_hz); }
+Nanos period_of(double rate_hz) {
+  return tp::time::from_seconds(1.0 / rate_hz);
+}
 
 }  // namespace
 
@@ -79,8 +81,8 @@ SilResult run_mission(const StackConfig& cfg, const tp::guidance::Mission& missi
                                          cfg.control.curve());
   tp::drive::CommandGate gate(cfg.motor_io.limits);
 
-  const auto start = mission.start.value_or(tp::guidance::Pose2{
-      cfg.plant.start_x_m, cfg.plant.start_y_m, cfg.plant.start_yaw_rad});
+  const auto start = mission.start.value_or(
+      tp::guidance::Pose2{cfg.plant.start_x_m, cfg.plant.start_y_m, cfg.plant.start_yaw_rad});
   plant.reset(start.x_m, start.y_m, start.yaw_rad);
   const auto loaded = exec.load(mission);
   if (!loaded.accepted) throw std::invalid_argument("mission rejected: " + loaded.reason);
@@ -116,7 +118,8 @@ SilResult run_mission(const StackConfig& cfg, const tp::guidance::Mission& missi
       // As the fusion service does: every sample since the last step, in stamp order.
       for (const auto& e : pending.encoders) ekf.on_tracks(e.stamp_ns, e.left_rad_s, e.right_rad_s);
       for (const auto& g : pending.gyros) ekf.on_gyro(g.stamp_ns, g.rate_rad_s);
-      for (const auto& f : pending.fixes) ekf.on_fix(f.capture_stamp_ns, f.x_m, f.y_m, f.yaw_rad, f.cov);
+      for (const auto& f : pending.fixes)
+        ekf.on_fix(f.capture_stamp_ns, f.x_m, f.y_m, f.yaw_rad, f.cov);
       pending = {};
       if (ekf.initialised()) nav = ekf.estimate_at(t);
     }
@@ -199,8 +202,8 @@ std::vector<TruthSample> run_open_loop(const StackConfig& cfg,
     t += period_of(cfg.plant.rate_hz);
     if (record.due(t)) {
       const auto& s = plant.state();
-      out.push_back({tp::time::to_seconds(t), s.x_m, s.y_m, s.yaw_rad, s.vx_m_s, s.slip_left,
-                     s.slip_right});
+      out.push_back(
+          {tp::time::to_seconds(t), s.x_m, s.y_m, s.yaw_rad, s.vx_m_s, s.slip_left, s.slip_right});
     }
   }
   return out;

@@ -31,15 +31,15 @@ struct StackConfig {
 };
 
 struct SilOptions {
-  double max_time_s = 0;      ///< 0: 3 x (path length / mean speed) + 60 s
-  double start_delay_s = 2;   ///< time for fusion to initialise before Start
-  double sample_rate_hz = 20; ///< RunSample recording rate
+  double max_time_s = 0;       ///< 0: 3 x (path length / mean speed) + 60 s
+  double start_delay_s = 2;    ///< time for fusion to initialise before Start
+  double sample_rate_hz = 20;  ///< RunSample recording rate
 };
 
 struct SilResult {
   tp::eval::RunSummary summary;
   std::vector<tp::eval::RunSample> samples;
-  std::string final_state;  ///< executor state at the end ("completed", ...)
+  std::string final_state;    ///< executor state at the end ("completed", ...)
   long gate_stale_steps = 0;  ///< motor I/O steps in the Stale failsafe
 };
 

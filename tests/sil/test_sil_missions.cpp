@@ -51,14 +51,14 @@ TEST_P(PaperManoeuvre, CompletesWithinBoundOverSeeds) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Paper, PaperManoeuvre,
-    ::testing::Values(Case{"lane_change_0p05", 0.02, 0.01},        // Fig. 6-7
-                      Case{"turn_lane_change_0p1", 0.05, 0.03},    // Fig. 8
-                      Case{"lane_change_0p1", 0.035, 0.015},       // Fig. 12-13
-                      Case{"double_lane_change_0p1", 0.06, 0.03},  // Fig. 14-15
-                      Case{"circle_r1_0p1", 0.05, 0.035}),         // Fig. 16-17
-    [](const auto& p) { return std::string(p.param.mission); });
+INSTANTIATE_TEST_SUITE_P(Paper, PaperManoeuvre,
+                         ::testing::Values(Case{"lane_change_0p05", 0.02, 0.01},      // Fig. 6-7
+                                           Case{"turn_lane_change_0p1", 0.05, 0.03},  // Fig. 8
+                                           Case{"lane_change_0p1", 0.035, 0.015},     // Fig. 12-13
+                                           Case{"double_lane_change_0p1", 0.06,
+                                                0.03},                           // Fig. 14-15
+                                           Case{"circle_r1_0p1", 0.05, 0.035}),  // Fig. 16-17
+                         [](const auto& p) { return std::string(p.param.mission); });
 
 // The paper's LOS law (Eq. 11) aims from the vehicle at a point K*L ahead on the path; on a
 // curve that settles inside the circle (DESIGN.md, "Notes on the paper"). Shown, not hidden.
@@ -105,7 +105,8 @@ TEST(Robustness, RareNoisyFixes) {
 
 // Open-loop runs (Fig. 4-5): the plant alone, driven by a sprocket-speed schedule.
 TEST(OpenLoop, StraightRunTravelsOnePointFiveMetres) {
-  const auto s = tp::sim::OpenLoopSchedule::load_file(src("deploy/missions/open_loop_straight.yaml"));
+  const auto s =
+      tp::sim::OpenLoopSchedule::load_file(src("deploy/missions/open_loop_straight.yaml"));
   const auto traj = tp::sil::run_open_loop(config(), s, 0.5, 1.85, 0.0);
   ASSERT_FALSE(traj.empty());
   EXPECT_NEAR(traj.back().x_m - 0.5, 1.5, 0.05);
@@ -113,7 +114,8 @@ TEST(OpenLoop, StraightRunTravelsOnePointFiveMetres) {
 }
 
 TEST(OpenLoop, TurningRunTurnsRightMoreThanNinetyDegrees) {
-  const auto s = tp::sim::OpenLoopSchedule::load_file(src("deploy/missions/open_loop_turning.yaml"));
+  const auto s =
+      tp::sim::OpenLoopSchedule::load_file(src("deploy/missions/open_loop_turning.yaml"));
   const auto traj = tp::sil::run_open_loop(config(), s, 0.5, 3.0, 0.0);
   ASSERT_FALSE(traj.empty());
   double yaw = 0, prev = 0;

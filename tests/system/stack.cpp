@@ -47,9 +47,13 @@ Process::Process(const std::string& name, const std::vector<std::string>& argv,
   }
 }
 
-Process::~Process() { terminate(); }
+Process::~Process() {
+  terminate();
+}
 
-bool Process::alive() { return !wait(std::chrono::milliseconds(0)).has_value(); }
+bool Process::alive() {
+  return !wait(std::chrono::milliseconds(0)).has_value();
+}
 
 std::optional<int> Process::wait(std::chrono::milliseconds timeout) {
   if (status_) return status_;
@@ -89,7 +93,8 @@ Stack::Stack(const std::string& test_name, const std::string& start_mission, dou
          std::to_string(getpid());
   std::filesystem::create_directories(dir_);
   const std::string bin = bin_dir();
-  auto start = [&](const std::string& name, const std::string& exe, std::vector<std::string> extra) {
+  auto start = [&](const std::string& name, const std::string& exe,
+                   std::vector<std::string> extra) {
     std::vector<std::string> argv{bin + "/" + exe};
     for (const auto& a : common_args()) argv.push_back(a);
     for (const auto& a : extra) argv.push_back(a);
@@ -110,8 +115,10 @@ Stack::Stack(const std::string& test_name, const std::string& start_mission, dou
 
 std::vector<std::string> Stack::common_args() const {
   const std::string d = source_dir() + "/deploy";
-  return {"--domain", std::to_string(domain_), "--profile", d + "/dds/trackpilot.xml",
-          "--config", d + "/config/vehicle.yaml", "--config", d + "/config/sim.yaml",
+  return {"--domain",     std::to_string(domain_),
+          "--profile",    d + "/dds/trackpilot.xml",
+          "--config",     d + "/config/vehicle.yaml",
+          "--config",     d + "/config/sim.yaml",
           "--vehicle-id", "tp1"};
 }
 

@@ -82,11 +82,12 @@ TEST(SystemStack, MalformedMessagesAreRejectedAndNothingCrashes) {
   Stack s("malformed", m, 2.0);
   tp::bus::Bus bus(test_bus(s));
   auto mission_w = bus.writer<tp::msg::Mission>(tp::bus::topic::kMission, tp::bus::qos::kMission);
-  auto cmd_w = bus.writer<tp::msg::MissionCommand>(tp::bus::topic::kMissionCommand,
-                                                   tp::bus::qos::kCommands);
+  auto cmd_w =
+      bus.writer<tp::msg::MissionCommand>(tp::bus::topic::kMissionCommand, tp::bus::qos::kCommands);
   auto speed_w = bus.writer<tp::msg::TrackSpeedCommand>(tp::bus::topic::kTrackSpeedCommand,
                                                         tp::bus::qos::kCommands);
-  auto status_r = bus.reader<tp::msg::PathStatus>(tp::bus::topic::kPathStatus, tp::bus::qos::kState);
+  auto status_r =
+      bus.reader<tp::msg::PathStatus>(tp::bus::topic::kPathStatus, tp::bus::qos::kState);
   auto truth_r = bus.reader<tp::msg::PlantTruth>(tp::bus::topic::kPlantTruth, tp::bus::qos::kState);
   auto health_r = bus.reader<tp::msg::Health>(tp::bus::topic::kHealth, tp::bus::qos::kDiagnostics);
   ASSERT_TRUE(mission_w->wait_matched(1, 20s)) << logs(s);
@@ -94,11 +95,14 @@ TEST(SystemStack, MalformedMessagesAreRejectedAndNothingCrashes) {
   ASSERT_TRUE(speed_w->wait_matched(1, 20s)) << logs(s);
 
   auto rejected = [&](const std::string& id, const std::string& why) {
-    return wait_for(bus, *status_r, [&](const tp::msg::PathStatus& st) {
-      const std::string r = st.reason().to_string();
-      return r.find("mission '" + id + "' rejected") != std::string::npos &&
-             r.find(why) != std::string::npos;
-    }, 20s);
+    return wait_for(
+        bus, *status_r,
+        [&](const tp::msg::PathStatus& st) {
+          const std::string r = st.reason().to_string();
+          return r.find("mission '" + id + "' rejected") != std::string::npos &&
+                 r.find(why) != std::string::npos;
+        },
+        20s);
   };
   // A way point with NaN.
   tp::msg::Mission bad;
@@ -133,10 +137,14 @@ TEST(SystemStack, MalformedMessagesAreRejectedAndNothingCrashes) {
   c.command(99);
   c.command_id(77);
   cmd_w->publish(c, 0);
-  EXPECT_TRUE(wait_for(bus, *status_r, [](const tp::msg::PathStatus& st) {
-    return st.last_command_id() == 77 && !st.last_command_accepted() &&
-           st.reason().to_string().find("unknown command") != std::string::npos;
-  }, 20s)) << logs(s);
+  EXPECT_TRUE(wait_for(
+      bus, *status_r,
+      [](const tp::msg::PathStatus& st) {
+        return st.last_command_id() == 77 && !st.last_command_accepted() &&
+               st.reason().to_string().find("unknown command") != std::string::npos;
+      },
+      20s))
+      << logs(s);
 
   // Arm a real mission, then flood motor_io with NaN and huge track speed commands.
   ASSERT_EQ(s.station({"upload", m}, 60s), 0) << logs(s);
@@ -181,17 +189,19 @@ TEST(SystemStack, KilledControllerStopsTheTracks) {
   ASSERT_EQ(s.station({"upload", m}, 60s), 0) << logs(s);
   ASSERT_EQ(s.station({"command", "arm"}, 60s), 0) << logs(s);
   ASSERT_EQ(s.station({"command", "start"}, 60s), 0) << logs(s);
-  const auto moving = wait_for(bus, *truth_r, [](const tp::msg::PlantTruth& t) {
-    return t.vx_m_s() > 0.08;
-  }, 30s);
+  const auto moving = wait_for(
+      bus, *truth_r, [](const tp::msg::PlantTruth& t) { return t.vx_m_s() > 0.08; }, 30s);
   ASSERT_TRUE(moving) << "the vehicle never got going\n" << logs(s);
   s.proc("control").kill_now();
   const auto killed_at = moving->hdr().stamp_ns();
   // Command timeout 0.5 s + ramp-down at 10 rad/s^2 from ~2 rad/s: stopped within 1.5 s of
   // bus time; give it 3 s.
-  const auto stopped = wait_for(bus, *truth_r, [&](const tp::msg::PlantTruth& t) {
-    return std::abs(t.left_rad_s()) < 1e-3 && std::abs(t.right_rad_s()) < 1e-3;
-  }, 30s);
+  const auto stopped = wait_for(
+      bus, *truth_r,
+      [&](const tp::msg::PlantTruth& t) {
+        return std::abs(t.left_rad_s()) < 1e-3 && std::abs(t.right_rad_s()) < 1e-3;
+      },
+      30s);
   ASSERT_TRUE(stopped) << logs(s);
   EXPECT_LT(tp::time::to_seconds(stopped->hdr().stamp_ns() - killed_at), 3.0);
   auto dead = s.dead();

@@ -27,7 +27,9 @@ namespace {
 constexpr auto kMatchTimeout = 5000ms;
 constexpr auto kDataTimeout = 3000ms;
 
-int test_domain() { return 150 + static_cast<int>(::getpid() % 50); }
+int test_domain() {
+  return 150 + static_cast<int>(::getpid() % 50);
+}
 
 std::string profile_file() {
   const char* d = std::getenv("TP_SOURCE_DIR");
@@ -99,10 +101,8 @@ TEST_F(BusDds, MissingProfileFileIsABusError) {
 
 TEST_F(BusDds, StateWriterToReaderCarriesValuesSeqAndVehicleId) {
   Buses buses;
-  auto w = 
-      buses.a->writer<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState);
-  auto r = 
-      buses.b->reader<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState);
+  auto w = buses.a->writer<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState);
+  auto r = buses.b->reader<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState);
   ASSERT_TRUE(w->wait_matched(1, kMatchTimeout));
   ASSERT_TRUE(r->wait_matched(1, kMatchTimeout));
   EXPECT_EQ(w->matched(), 1);
@@ -144,8 +144,7 @@ TEST_F(BusDds, StateWriterToReaderCarriesValuesSeqAndVehicleId) {
 
 TEST_F(BusDds, LateMissionReaderGetsTheLastMission) {
   Buses buses;
-  auto w = 
-      buses.a->writer<tp::msg::Mission>(tp::bus::topic::kMission, tp::bus::qos::kMission);
+  auto w = buses.a->writer<tp::msg::Mission>(tp::bus::topic::kMission, tp::bus::qos::kMission);
   tp::guidance::Mission m;
   m.id = "first";
   m.waypoints = {{0.5, 1.0, 0.1}, {2.5, 1.0, 0.1}};
@@ -158,8 +157,7 @@ TEST_F(BusDds, LateMissionReaderGetsTheLastMission) {
   EXPECT_EQ(w->matched(), 0) << "nobody was listening when it was published";
 
   // Created after both were written: transient local (depth 1) hands over the last one.
-  auto r = 
-      buses.b->reader<tp::msg::Mission>(tp::bus::topic::kMission, tp::bus::qos::kMission);
+  auto r = buses.b->reader<tp::msg::Mission>(tp::bus::topic::kMission, tp::bus::qos::kMission);
   ASSERT_TRUE(r->wait_matched(1, kMatchTimeout));
   auto got = take_within(*buses.b, *r, kDataTimeout);
   ASSERT_EQ(got.size(), 1u);
@@ -176,8 +174,7 @@ TEST_F(BusDds, BusClockFollowsClockSamplesAndWaitUntilReturnsAtTheTarget) {
   auto w = buses.a->writer<tp::msg::Clock>(tp::bus::topic::kClock, tp::bus::qos::kClock);
   tp::bus::BusClock clock(*buses.b);
   // A probe on the clock's own bus tells when a sample has been delivered there.
-  auto probe = buses.b->reader<tp::msg::Clock>(tp::bus::topic::kClock,
-                                                           tp::bus::qos::kClock);
+  auto probe = buses.b->reader<tp::msg::Clock>(tp::bus::topic::kClock, tp::bus::qos::kClock);
   EXPECT_EQ(clock.now(), -1) << "no clock sample yet";
   ASSERT_TRUE(w->wait_matched(2, kMatchTimeout));
   ASSERT_TRUE(probe->wait_matched(1, kMatchTimeout));
@@ -230,7 +227,8 @@ TEST_F(BusDds, BusClockWaitUntilReturnsFalseWhenStopped) {
   EXPECT_FALSE(clock.wait_until(0, stopped)) << "stop already set: returns at once";
 
   std::atomic<bool> stop{false};
-  auto waiting = std::async(std::launch::async, [&] { return clock.wait_until(1'000'000'000, stop); });
+  auto waiting =
+      std::async(std::launch::async, [&] { return clock.wait_until(1'000'000'000, stop); });
   EXPECT_EQ(waiting.wait_for(100ms), std::future_status::timeout) << "no clock: keeps waiting";
   stop = true;
   ASSERT_EQ(waiting.wait_for(2000ms), std::future_status::ready);

@@ -2,6 +2,7 @@
 // loading into every process's configuration, and tp::sil::StackConfig's --set handling.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -23,7 +24,9 @@ std::string source_dir() {
   const char* d = std::getenv("TP_SOURCE_DIR");
   return d ? d : "";
 }
-std::string config_dir() { return source_dir() + "/deploy/config"; }
+std::string config_dir() {
+  return source_dir() + "/deploy/config";
+}
 std::vector<std::string> deploy_files() {
   return {config_dir() + "/vehicle.yaml", config_dir() + "/sim.yaml"};
 }
@@ -108,7 +111,8 @@ TEST_F(ConfigTest, GainSetInAFileWithANamedPresetIsRejected) {
   Registry r;
   ControlConfig c;
   c.declare(r);
-  r.load_yaml_file(write_file("gain_and_preset.yaml", "control:\n  preset: paper_exp\n  k_psi: 0.7\n"));
+  r.load_yaml_file(
+      write_file("gain_and_preset.yaml", "control:\n  preset: paper_exp\n  k_psi: 0.7\n"));
   const auto why = error_of([&] { c.validate(config_dir()); });
   EXPECT_TRUE(contains(why, "control.preset")) << why;
   EXPECT_TRUE(contains(why, "paper_exp")) << why;
@@ -247,7 +251,7 @@ TEST_F(ConfigTest, MotorIoCommandTimeoutMustCoverTwoLoopPeriods) {
   Registry r;
   tp::config::MotorIoConfig m;
   m.declare(r);
-  r.set("motor_io.rate_hz", "10");             // period 0.1 s
+  r.set("motor_io.rate_hz", "10");              // period 0.1 s
   r.set("motor_io.command_timeout_s", "0.19");  // < 2 periods
   const auto why = error_of([&] { m.validate(); });
   EXPECT_TRUE(contains(why, "command_timeout_s")) << why;
@@ -265,8 +269,8 @@ TEST_F(ConfigTest, StackConfigLoadsTheDeployFiles) {
 }
 
 TEST_F(ConfigTest, StackConfigSetReachesEveryProcessThatDeclaresIt) {
-  const auto c = tp::sil::StackConfig::load(deploy_files(), {"vehicle.mass_kg=170",
-                                                             "guidance.rate_hz=10"});
+  const auto c =
+      tp::sil::StackConfig::load(deploy_files(), {"vehicle.mass_kg=170", "guidance.rate_hz=10"});
   EXPECT_EQ(c.plant.plant.vehicle.mass_kg, 170.0);
   EXPECT_EQ(c.control.vehicle.mass_kg, 170.0);
   EXPECT_EQ(c.fusion.vehicle.mass_kg, 170.0);
@@ -274,8 +278,8 @@ TEST_F(ConfigTest, StackConfigSetReachesEveryProcessThatDeclaresIt) {
 }
 
 TEST_F(ConfigTest, StackConfigSetThatNoProcessDeclaresNamesIt) {
-  const auto why = error_of(
-      [&] { tp::sil::StackConfig::load(deploy_files(), {"control.no_such_gain=1"}); });
+  const auto why =
+      error_of([&] { tp::sil::StackConfig::load(deploy_files(), {"control.no_such_gain=1"}); });
   EXPECT_TRUE(contains(why, "control.no_such_gain")) << why;
   EXPECT_TRUE(contains(why, "unknown parameter")) << why;
 }

@@ -94,8 +94,7 @@ TEST(Evaluate, SettleZeroCountsEveryHeadingAndSpeedSample) {
   const RunSummary s = tp::eval::evaluate(straight(), samples(), "completed", 0.0);
   const double eh4 = 2 * M_PI - 6.2;
   EXPECT_NEAR(s.max_heading_error_rad, 0.2, 1e-12);
-  EXPECT_NEAR(s.rms_heading_error_rad,
-              std::sqrt((0.04 + 0.01 + 0.0225 + eh4 * eh4) / 4), 1e-12);
+  EXPECT_NEAR(s.rms_heading_error_rad, std::sqrt((0.04 + 0.01 + 0.0225 + eh4 * eh4) / 4), 1e-12);
   EXPECT_NEAR(s.rms_speed_error_m_s, std::sqrt((0.01 + 0.0025 + 0.0004 + 0.0) / 4), 1e-12);
   // The cross-track and nav figures do not depend on settle_s.
   EXPECT_NEAR(s.max_cross_track_m, std::sqrt(0.34), 1e-12);
@@ -123,8 +122,8 @@ TEST(Evaluate, NoSamples) {
 
 TEST(Evaluate, DistanceBeforeTheStartIsToTheFirstWayPoint) {
   // The path is not extended for the error: (-0.3, 0.4) is 0.5 m from (0, 0).
-  const RunSummary s = tp::eval::evaluate(
-      straight(), {sample(0, -0.3, 0.4, 0, 0, 0, 0, -0.3, 0.4)}, "completed");
+  const RunSummary s =
+      tp::eval::evaluate(straight(), {sample(0, -0.3, 0.4, 0, 0, 0, 0, -0.3, 0.4)}, "completed");
   EXPECT_NEAR(s.max_cross_track_m, 0.5, 1e-12);
   EXPECT_NEAR(s.rms_cross_track_m, 0.5, 1e-12);
 }
@@ -192,15 +191,15 @@ TEST(WriteRunFiles, UnwritableDirectoryThrows) {
   std::filesystem::remove(file);
 }
 
-// Known bugs (reported, not fixed here). Enable once fixed.
-TEST(WriteRunFiles, DISABLED_SummaryJsonStaysValidForAQuoteInTheMissionId) {
+// summary.json stays valid JSON whatever the mission id, and broken samples are left out.
+TEST(WriteRunFiles, SummaryJsonStaysValidForAQuoteInTheMissionId) {
   auto mission = straight();
-  mission.id = "a\"b";  // to_json does not escape it
+  mission.id = "a\"b";
   const RunSummary s = tp::eval::evaluate(mission, samples(), "completed");
   EXPECT_TRUE(nlohmann::json::accept(tp::eval::to_json(s))) << tp::eval::to_json(s);
 }
 
-TEST(Evaluate, DISABLED_NanSpeedInASampleGivesNoNanFigure) {
+TEST(Evaluate, NanSpeedInASampleGivesNoNanFigure) {
   auto smp = samples();
   smp[3].speed_m_s = std::nan("");
   const RunSummary s = tp::eval::evaluate(straight(), smp, "completed", 10.0);

@@ -99,8 +99,7 @@ class Layering : public ::testing::Test {
 
 /// A throw-away tree for checking that the checks themselves see a violation.
 struct TempTree {
-  fs::path root = fs::path(::testing::TempDir()) /
-                  ("tp_layering_" + std::to_string(::getpid()));
+  fs::path root = fs::path(::testing::TempDir()) / ("tp_layering_" + std::to_string(::getpid()));
   TempTree() {
     fs::remove_all(root);
     fs::create_directories(root);

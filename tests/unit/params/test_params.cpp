@@ -60,8 +60,8 @@ TEST(Registry, DeclaresEveryNameOnceInOrder) {
   Registry r;
   Sample s;
   s.declare(r, "a.");
-  EXPECT_EQ(r.names(), (std::vector<std::string>{"a.gain", "a.count", "a.enabled", "a.mode",
-                                                 "a.label"}));
+  EXPECT_EQ(r.names(),
+            (std::vector<std::string>{"a.gain", "a.count", "a.enabled", "a.mode", "a.label"}));
   EXPECT_TRUE(r.has("a.gain"));
   EXPECT_FALSE(r.has("a.missing"));
   EXPECT_FALSE(r.has("a"));
@@ -146,9 +146,8 @@ TEST(Registry, DefaultOutsideBoundsIsRejectedAtDeclaration) {
   EXPECT_FALSE(r.has("i"));
 }
 
-// Known bug (reported, not fixed here): Registry::add(std::string*, ..., choices) does not check
-// the default against its choices, unlike the double and int overloads. Enable once fixed.
-TEST(Registry, DISABLED_StringDefaultNotAmongChoicesIsRejectedAtDeclaration) {
+// The string overload checks its default against the choices, like the double and int ones.
+TEST(Registry, StringDefaultNotAmongChoicesIsRejectedAtDeclaration) {
   Registry r;
   std::string c = "red";
   const auto why = error_of([&] { r.add("c", &c, "doc", {"green", "blue"}); });

@@ -76,7 +76,7 @@ TEST(NiceTicks, StepsAreOneTwoTwoAndAHalfOrFiveTimesAPowerOfTen) {
 TEST(NiceTicks, DegenerateRangesGiveOneTick) {
   expect_ticks(nice_ticks(5, 5), {5});
   expect_ticks(nice_ticks(3, 1), {3});
-  EXPECT_EQ(nice_ticks(0, std::numeric_limits<double>::infinity()).size(), 1u);
+  EXPECT_TRUE(nice_ticks(0, std::numeric_limits<double>::infinity()).empty());  // non-finite: none
 }
 
 TEST(NiceTicks, NonPositiveTargetIsTreatedAsOne) {
@@ -99,7 +99,8 @@ TEST(SavePng, WritesAnImageOfTheRequestedSize) {
 
 TEST(SavePng, UnwritablePathThrows) {
   Panel p{"t", "x", "y", {diagonal(false)}, false};
-  const std::string dir = ::testing::TempDir() + "/tp_plot_no_such_dir_" + std::to_string(::getpid());
+  const std::string dir =
+      ::testing::TempDir() + "/tp_plot_no_such_dir_" + std::to_string(::getpid());
   EXPECT_THROW(tp::plot::save_png({p}, dir + "/out.png"), std::runtime_error);
   // A path below a regular file cannot be written either (root ignores permission bits).
   const std::string file = temp_png("plain_file");
@@ -141,8 +142,8 @@ TEST(SavePng, ASeriesIsDrawnInItsColourWhereTheAxesPutIt) {
   const auto& centre = a.at<cv::Vec3b>(140, 235);
   EXPECT_EQ(centre, cv::Vec3b(255, 0, 255));
   // The opposite corners of the plot area stay free of the line.
-  EXPECT_EQ(count_colour(a(cv::Rect(95, 45, 60, 40)), kMagenta), 0);   // top left
-  EXPECT_EQ(count_colour(a(cv::Rect(315, 195, 60, 40)), kMagenta), 0); // bottom right
+  EXPECT_EQ(count_colour(a(cv::Rect(95, 45, 60, 40)), kMagenta), 0);    // top left
+  EXPECT_EQ(count_colour(a(cv::Rect(315, 195, 60, 40)), kMagenta), 0);  // bottom right
   // ... and the line runs from bottom left to top right.
   EXPECT_GT(count_colour(a(cv::Rect(95, 195, 60, 40)), kMagenta), 10);
   EXPECT_GT(count_colour(a(cv::Rect(315, 45, 60, 40)), kMagenta), 10);
@@ -165,8 +166,7 @@ TEST(SavePng, NonFinitePointsBreakTheLineInsteadOfFailing) {
   std::filesystem::remove(path);
 }
 
-// Known bug (reported, not fixed here): nice_ticks(NaN, x) returns {NaN}, against "no NaN ever
-// comes out of a public function". Enable once fixed.
-TEST(NiceTicks, DISABLED_NonFiniteInputGivesNoNanTick) {
+// No NaN ever comes out of a public function.
+TEST(NiceTicks, NonFiniteInputGivesNoNanTick) {
   for (double t : nice_ticks(std::nan(""), 1.0)) EXPECT_TRUE(std::isfinite(t));
 }

@@ -1,5 +1,6 @@
 #include "bus/bus.hpp"
 
+#include <msg/cameraTypeObject.h>
 #include <msg/driveTypeObject.h>
 #include <msg/headerTypeObject.h>
 #include <msg/missionTypeObject.h>
@@ -19,6 +20,7 @@ void register_type_objects() {
     registernavTypes();
     registermissionTypes();
     registersystemTypes();
+    registercameraTypes();
   });
 }
 

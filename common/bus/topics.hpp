@@ -19,6 +19,7 @@ inline constexpr const char* kPathStatus = "tp/guidance/path_status";
 inline constexpr const char* kHealth = "tp/diag/health";
 inline constexpr const char* kClock = "tp/sim/clock";
 inline constexpr const char* kPlantTruth = "tp/sim/truth";
+inline constexpr const char* kCameraFrame = "tp/vision/frame";
 }  // namespace topic
 
 /// QoS classes. Each names a <data_writer> profile "<class>.writer" and a <data_reader> profile
@@ -30,6 +31,7 @@ inline constexpr const char* kSensors = "sensors";          // best effort, deep
 inline constexpr const char* kMission = "mission";          // reliable, transient local
 inline constexpr const char* kDiagnostics = "diagnostics";  // reliable, transient local, per key
 inline constexpr const char* kClock = "clock";              // best effort, keep last 1
+inline constexpr const char* kFrames = "frames";            // best effort, keep last 2 (large)
 }  // namespace qos
 
 /// The participant profile services are created from.

@@ -1,6 +1,8 @@
 // Maps each generated topic type to its Fast DDS type support.
 #pragma once
 
+#include <msg/camera.h>
+#include <msg/cameraPubSubTypes.h>
 #include <msg/drive.h>
 #include <msg/drivePubSubTypes.h>
 #include <msg/mission.h>
@@ -36,6 +38,7 @@ TP_BUS_TYPE(PathStatus);
 TP_BUS_TYPE(Clock);
 TP_BUS_TYPE(Health);
 TP_BUS_TYPE(PlantTruth);
+TP_BUS_TYPE(CameraFrame);
 
 #undef TP_BUS_TYPE
 

@@ -10,8 +10,9 @@ PACKAGES=(
   libopencv-dev                                 # OpenCV (vision, plots)
   libapriltag-dev                               # AprilTag 3 (vision)
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libsqlite3-dev                                # recorder run files (SQLite)
   libgtest-dev libgmock-dev libbenchmark-dev    # tests and benchmarks
-  python3 procps iproute2                       # launch helpers and system tests
+  python3 procps iproute2 nftables              # launch helpers, system tests (nftables: link cuts)
 )
 
 missing=()

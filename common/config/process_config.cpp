@@ -8,9 +8,9 @@ namespace tp::config {
 using tp::params::require;
 
 const std::vector<std::string>& known_sections() {
-  static const std::vector<std::string> s = {"vehicle.", "soil.",     "motor.",    "hose.",
-                                             "sensors.", "plant.",    "guidance.", "control.",
-                                             "fusion.",  "motor_io.", "station."};
+  static const std::vector<std::string> s = {
+      "vehicle.", "soil.",   "motor.",    "hose.",    "sensors.", "plant.",     "guidance.",
+      "control.", "fusion.", "motor_io.", "station.", "vision.",  "camera_sim."};
   return s;
 }
 

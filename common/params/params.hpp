@@ -73,7 +73,9 @@ void load_config_files(Registry& r, const std::vector<std::string>& files,
 
 /// Throws ParamError("<what>: <why>") when `ok` is false; for cross-parameter checks.
 inline void require(bool ok, const std::string& why) {
-  if (!ok) throw ParamError(why);
+  if (!ok) {
+    throw ParamError(why);
+  }
 }
 
 }  // namespace tp::params

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   tp::params::Registry reg;
   params.declare(reg);
   std::string mission_file, out_dir, command;
+  bool resume_after_link_loss = false;
   CLI::App* run = nullptr;
   CLI::App* upload = nullptr;
   CLI::App* cmd = nullptr;
@@ -24,6 +25,9 @@ int main(int argc, char** argv) {
             ->required()
             ->check(CLI::ExistingFile);
         run->add_option("--out", out_dir, "folder for summary.json, trajectory.csv and plots");
+        run->add_flag("--resume-after-link-loss", resume_after_link_loss,
+                      "resume the mission when the vehicle paused it for link loss and the link "
+                      "is back (as station.auto_resume=true)");
         upload = app.add_subcommand("upload", "upload a mission");
         upload->add_option("mission", mission_file, "mission file (YAML)")
             ->required()
@@ -48,6 +52,7 @@ int main(int argc, char** argv) {
         return;
       }
     }
+    if (resume_after_link_loss) params.auto_resume = true;
     tp::station::Station station(ctx, params);
     if (run && run->parsed()) {
       rc = station.run_mission(mission, out_dir);

@@ -19,6 +19,9 @@ struct StationParams {
   double answer_timeout_s = 20.0;     ///< wall time to wait for the vehicle to answer
   double run_timeout_factor = 3.0;    ///< give up after this x (path length / mean speed) + 60 s
   double discovery_timeout_s = 20.0;  ///< wall time to wait for guidance to appear on the bus
+  double link_timeout_s = 3.0;        ///< wall time without PathStatus: the link counts as lost
+  double link_wait_s = 300.0;         ///< run: wall time to wait for a lost link to come back
+  bool auto_resume = false;  ///< run: resume a mission the vehicle paused for link loss, once back
 
   void declare(tp::params::Registry& r, const std::string& prefix = "station.");
   void validate() const;
@@ -31,6 +34,9 @@ class Station {
 
   /// Upload, arm, start, follow to the end, disarm; write the run files into out_dir (if not
   /// empty). Returns 0 when the mission completed, non-zero otherwise (reason printed).
+  /// A link loss (no PathStatus for link_timeout_s) is reported, and so is the vehicle's state
+  /// when the link is back; with auto_resume a mission paused by the vehicle's link-loss policy
+  /// is resumed. Gives up (code 4) when the link stays down for link_wait_s.
   int run_mission(const tp::guidance::Mission& mission, const std::string& out_dir);
   /// Upload only; returns 0 when guidance accepted it.
   int upload(const tp::guidance::Mission& mission);

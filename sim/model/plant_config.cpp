@@ -17,6 +17,8 @@ void PlantConfig::declare(tp::params::Registry& r) {
            "simulated seconds per wall second")
       .add("plant.drive_timeout_s", &drive_timeout_s, "s", 0.01, 10,
            "the drivers' own watchdog: no MotorDrive for this long disables the motors")
+      .add("plant.publish_fixes", &publish_fixes,
+           "publish the sensor model's pose fixes (off when vision or acoustics provide them)")
       .add("plant.start_x_m", &start_x_m, "m", -1e4, 1e4, "start position x, world frame")
       .add("plant.start_y_m", &start_y_m, "m", -1e4, 1e4, "start position y, world frame")
       .add("plant.start_yaw_rad", &start_yaw_rad, "rad", -M_PI, M_PI, "start heading");

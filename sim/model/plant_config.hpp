@@ -16,6 +16,7 @@ struct PlantConfig {
   double truth_rate_hz = 20.0;
   double real_time_factor = 1.0;
   double drive_timeout_s = 0.25;
+  bool publish_fixes = true;  ///< false when a real localiser (vision in the loop) provides fixes
   double start_x_m = 1.0, start_y_m = 1.0, start_yaw_rad = 0.0;
 
   void declare(tp::params::Registry& r);

@@ -101,6 +101,7 @@ class PlantNode {
       gyro_w_->publish(m, g.stamp_ns);
     }
     for (const auto& x : out.fixes) {
+      if (!p_.publish_fixes) break;
       tp::msg::PoseFix f;
       f.pose().x_m(x.x_m);
       f.pose().y_m(x.y_m);

@@ -86,7 +86,8 @@ void Process::kill_now() {
 }
 
 Stack::Stack(const std::string& test_name, const std::string& start_mission, double rtf,
-             const std::vector<std::string>& extra_sets) {
+             const std::vector<std::string>& extra_sets, bool with_vision)
+    : with_vision_(with_vision) {
   // A unique domain per test and process: other DDS traffic may share the machine.
   domain_ = 20 + (getpid() * 7 + g_counter++ * 13) % 200;
   dir_ = std::filesystem::temp_directory_path().string() + "/tp-systest-" + test_name + "-" +
@@ -111,15 +112,24 @@ Stack::Stack(const std::string& test_name, const std::string& start_mission, dou
   start("fusion", "tp-fusion", {});
   start("guidance", "tp-guidance", {});
   start("control", "tp-control", {});
+  if (with_vision_) {
+    start("camera", "tp-camera-sim", {});
+    start("vision", "tp-vision", {});
+  }
 }
 
 std::vector<std::string> Stack::common_args() const {
   const std::string d = source_dir() + "/deploy";
-  return {"--domain",     std::to_string(domain_),
-          "--profile",    d + "/dds/trackpilot.xml",
-          "--config",     d + "/config/vehicle.yaml",
-          "--config",     d + "/config/sim.yaml",
-          "--vehicle-id", "tp1"};
+  std::vector<std::string> a{"--domain",     std::to_string(domain_),
+                             "--profile",    d + "/dds/trackpilot.xml",
+                             "--config",     d + "/config/vehicle.yaml",
+                             "--config",     d + "/config/sim.yaml",
+                             "--vehicle-id", "tp1"};
+  if (with_vision_) {
+    a.push_back("--config");
+    a.push_back(d + "/config/sim_vision.yaml");
+  }
+  return a;
 }
 
 int Stack::station(const std::vector<std::string>& args, std::chrono::seconds timeout) {

@@ -39,9 +39,10 @@ class Process {
 /// The simulated vehicle stack: plant, motor_io, fusion, guidance, control.
 class Stack {
  public:
-  /// `start_mission` places the plant at that mission's start pose.
+  /// `start_mission` places the plant at that mission's start pose. `with_vision`: also the
+  /// simulated camera and tp-vision, with deploy/config/sim_vision.yaml (vision in the loop).
   Stack(const std::string& test_name, const std::string& start_mission, double rtf,
-        const std::vector<std::string>& extra_sets = {});
+        const std::vector<std::string>& extra_sets = {}, bool with_vision = false);
   int domain() const { return domain_; }
   const std::string& dir() const { return dir_; }
   /// Common options every process gets (domain, profile, configs, vehicle id).
@@ -56,6 +57,7 @@ class Stack {
 
  private:
   int domain_;
+  bool with_vision_ = false;
   std::string dir_;
   std::map<std::string, std::unique_ptr<Process>> procs_;
 };

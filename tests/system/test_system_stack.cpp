@@ -218,16 +218,19 @@ TEST(SystemStack, AbortStopsTheTracks) {
   ASSERT_EQ(s.station({"upload", m}, 60s), 0) << logs(s);
   ASSERT_EQ(s.station({"command", "arm"}, 60s), 0) << logs(s);
   ASSERT_EQ(s.station({"command", "start"}, 60s), 0) << logs(s);
-  ASSERT_TRUE(wait_for(bus, *truth_r, [](const tp::msg::PlantTruth& t) { return t.vx_m_s() > 0.08; },
-                       30s))
+  ASSERT_TRUE(wait_for(
+      bus, *truth_r, [](const tp::msg::PlantTruth& t) { return t.vx_m_s() > 0.08; }, 30s))
       << logs(s);
   // Disarming a running vehicle is refused (pause or abort first); abort is accepted.
   EXPECT_NE(s.station({"command", "disarm"}, 60s), 0) << logs(s);
   ASSERT_EQ(s.station({"command", "abort"}, 60s), 0) << logs(s);
-  const auto stopped = wait_for(bus, *truth_r, [](const tp::msg::PlantTruth& t) {
-    return std::abs(t.left_rad_s()) < 1e-3 && std::abs(t.right_rad_s()) < 1e-3 &&
-           std::abs(t.vx_m_s()) < 0.005;
-  }, 30s);
+  const auto stopped = wait_for(
+      bus, *truth_r,
+      [](const tp::msg::PlantTruth& t) {
+        return std::abs(t.left_rad_s()) < 1e-3 && std::abs(t.right_rad_s()) < 1e-3 &&
+               std::abs(t.vx_m_s()) < 0.005;
+      },
+      30s);
   EXPECT_TRUE(stopped) << logs(s);
   EXPECT_TRUE(s.dead().empty()) << logs(s);
 }

@@ -63,6 +63,14 @@ void TrackEkf::reset() {
   stats_ = EkfStats{};
 }
 
+InputStatus TrackEkf::insert_input(Event e, long& accepted_counter) {
+  const FixResult r = insert(std::move(e));
+  if (r.status == FixStatus::RejectedStale) return InputStatus::RejectedStale;
+  if (r.status == FixStatus::RejectedInvalid) return InputStatus::RejectedInvalid;
+  ++accepted_counter;
+  return InputStatus::Accepted;
+}
+
 InputStatus TrackEkf::on_tracks(Nanos stamp, double left_rad_s, double right_rad_s) {
   if (!stamp_ok(stamp) || !std::isfinite(left_rad_s) || !std::isfinite(right_rad_s) ||
       std::abs(left_rad_s) > p_.max_track_speed_rad_s ||
@@ -75,15 +83,7 @@ InputStatus TrackEkf::on_tracks(Nanos stamp, double left_rad_s, double right_rad
   e.kind = Kind::Tracks;
   e.a = left_rad_s;
   e.b = right_rad_s;
-  const FixResult r = insert(std::move(e));
-  if (r.status == FixStatus::RejectedStale) {
-    return InputStatus::RejectedStale;
-  }
-  if (r.status == FixStatus::RejectedInvalid) {
-    return InputStatus::RejectedInvalid;
-  }
-  ++stats_.tracks;
-  return InputStatus::Accepted;
+  return insert_input(std::move(e), stats_.tracks);
 }
 
 InputStatus TrackEkf::on_gyro(Nanos stamp, double rate_rad_s) {
@@ -96,15 +96,7 @@ InputStatus TrackEkf::on_gyro(Nanos stamp, double rate_rad_s) {
   e.stamp = stamp;
   e.kind = Kind::Gyro;
   e.a = rate_rad_s;
-  const FixResult r = insert(std::move(e));
-  if (r.status == FixStatus::RejectedStale) {
-    return InputStatus::RejectedStale;
-  }
-  if (r.status == FixStatus::RejectedInvalid) {
-    return InputStatus::RejectedInvalid;
-  }
-  ++stats_.gyros;
-  return InputStatus::Accepted;
+  return insert_input(std::move(e), stats_.gyros);
 }
 
 FixResult TrackEkf::on_fix(Nanos capture_stamp, double x_m, double y_m, double yaw_rad,

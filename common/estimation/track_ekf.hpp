@@ -130,6 +130,8 @@ class TrackEkf {
   };
 
   FixResult insert(Event e);
+  /// insert() for a sensor input; counts it in `accepted_counter` when accepted.
+  InputStatus insert_input(Event e, long& accepted_counter);
   FixResult apply(Filter& f, const Event& e) const;
   FixResult apply_fix(Filter& f, const Event& e) const;
   void predict_to(Filter& f, Nanos t) const;

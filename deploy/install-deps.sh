@@ -13,6 +13,10 @@ PACKAGES=(
   libsqlite3-dev                                # recorder run files (SQLite)
   libgtest-dev libgmock-dev libbenchmark-dev    # tests and benchmarks
   python3 procps iproute2 nftables              # launch helpers, system tests (nftables: link cuts)
+  libcpp-httplib-dev                            # station web page (HTTP server)
+  chromium chromium-driver                      # station web page test (headless, WebDriver)
+  tshark                                        # monitoring test: RTPS dissector lists topics/types
+  cyclonedds-dev cyclonedds-tools               # monitoring test: another vendor's reader, same IDL
 )
 
 missing=()

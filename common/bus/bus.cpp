@@ -1,14 +1,18 @@
 #include "bus/bus.hpp"
 
+#include <fastrtps/rtps/attributes/PropertyPolicy.h>
 #include <msg/cameraTypeObject.h>
 #include <msg/driveTypeObject.h>
 #include <msg/headerTypeObject.h>
 #include <msg/missionTypeObject.h>
 #include <msg/navTypeObject.h>
 #include <msg/systemTypeObject.h>
+#include <msg/test_rigTypeObject.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/statistics/topic_names.hpp>
 
 #include <mutex>
+#include <sstream>
 
 namespace tp::bus {
 
@@ -21,6 +25,7 @@ void register_type_objects() {
     registermissionTypes();
     registersystemTypes();
     registercameraTypes();
+    registertest_rigTypes();
   });
 }
 
@@ -38,6 +43,46 @@ void load_profiles(const std::string& path) {
   }
   g_loaded_profiles[path] = true;
 }
+
+/// Checks a ';'-separated list of Fast DDS statistics topics (aliases or full names) and
+/// returns it without blanks; throws BusError naming the first unknown entry.
+std::string checked_statistics(const std::string& list) {
+  namespace st = eprosima::fastdds::statistics;
+  static const std::map<std::string, const char*> known = {
+      {"HISTORY_LATENCY_TOPIC", st::HISTORY_LATENCY_TOPIC},
+      {"NETWORK_LATENCY_TOPIC", st::NETWORK_LATENCY_TOPIC},
+      {"PUBLICATION_THROUGHPUT_TOPIC", st::PUBLICATION_THROUGHPUT_TOPIC},
+      {"SUBSCRIPTION_THROUGHPUT_TOPIC", st::SUBSCRIPTION_THROUGHPUT_TOPIC},
+      {"RTPS_SENT_TOPIC", st::RTPS_SENT_TOPIC},
+      {"RTPS_LOST_TOPIC", st::RTPS_LOST_TOPIC},
+      {"RESENT_DATAS_TOPIC", st::RESENT_DATAS_TOPIC},
+      {"HEARTBEAT_COUNT_TOPIC", st::HEARTBEAT_COUNT_TOPIC},
+      {"ACKNACK_COUNT_TOPIC", st::ACKNACK_COUNT_TOPIC},
+      {"NACKFRAG_COUNT_TOPIC", st::NACKFRAG_COUNT_TOPIC},
+      {"GAP_COUNT_TOPIC", st::GAP_COUNT_TOPIC},
+      {"DATA_COUNT_TOPIC", st::DATA_COUNT_TOPIC},
+      {"PDP_PACKETS_TOPIC", st::PDP_PACKETS_TOPIC},
+      {"EDP_PACKETS_TOPIC", st::EDP_PACKETS_TOPIC},
+      {"DISCOVERY_TOPIC", st::DISCOVERY_TOPIC},
+      {"SAMPLE_DATAS_TOPIC", st::SAMPLE_DATAS_TOPIC},
+      {"PHYSICAL_DATA_TOPIC", st::PHYSICAL_DATA_TOPIC}};
+  std::string out, item;
+  std::istringstream in(list);
+  while (std::getline(in, item, ';')) {
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (item.empty()) continue;
+    bool ok = known.count(item) > 0;
+    for (const auto& [alias, name] : known) ok = ok || item == name;
+    if (!ok) {
+      throw BusError("unknown Fast DDS statistics topic '" + item +
+                     "' in the statistics option (use e.g. PUBLICATION_THROUGHPUT_TOPIC; "
+                     "the names are in fastdds/statistics/topic_names.hpp)");
+    }
+    out += (out.empty() ? "" : ";") + item;
+  }
+  return out;
+}
 }  // namespace
 
 Bus::Bus(const BusOptions& options) : options_(options) {
@@ -51,6 +96,19 @@ Bus::Bus(const BusOptions& options) : options_(options) {
                    options_.profile_file + "'");
   }
   pqos.name(options_.name);
+  const std::string statistics = checked_statistics(options_.statistics);
+  if (!statistics.empty()) {
+    // Added to any list the profile already sets ("fastdds.statistics" property).
+    auto& props = pqos.properties().properties();
+    bool merged = false;
+    for (auto& p : props) {
+      if (p.name() == "fastdds.statistics") {
+        p.value() = p.value().empty() ? statistics : p.value() + ";" + statistics;
+        merged = true;
+      }
+    }
+    if (!merged) props.emplace_back("fastdds.statistics", statistics);
+  }
   // No participant listener: with StatusMask::all() it would swallow on_data_available.
   participant_ = f->create_participant(options_.domain_id, pqos, nullptr, dds::StatusMask::none());
   if (!participant_) {

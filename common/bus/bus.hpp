@@ -45,6 +45,15 @@ struct BusOptions {
   std::string participant_profile = "trackpilot";
   std::string vehicle_id = "tp1";
   std::string name = "trackpilot";  ///< participant name shown by monitoring tools
+  /// Fast DDS statistics topics this participant publishes for monitoring tools (Fast DDS
+  /// Monitor, tests/system_monitor): ';'-separated aliases such as
+  /// "HISTORY_LATENCY_TOPIC;PUBLICATION_THROUGHPUT_TOPIC" or full names
+  /// ("_fastdds_statistics_...") of fastdds/statistics/topic_names.hpp. Empty (the default): none
+  /// from here. It is added to the participant property "fastdds.statistics"; the same switch
+  /// without code: participant profile "trackpilot_statistics" of deploy/dds/trackpilot.xml
+  /// (--participant-profile), or Fast DDS's own environment variable FASTDDS_STATISTICS.
+  /// An unknown name is a BusError. Costs: one extra writer per topic, and their samples.
+  std::string statistics;
 };
 
 /// Wakes a waiting service loop when data arrives or time moves.
@@ -256,6 +265,13 @@ class Bus {
     auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
     dds::TypeSupport ts(new typename TypeSupportOf<T>::type());
+    // Discovery announces each type's complete TypeObject (PID 0x0072: name, members), so
+    // generic tools discover the types (tests/system_monitor), and no XTypes TypeInformation
+    // (PID 0x0075): Fast DDS 2.9 writes it in a pre-1.3 layout that Cyclone DDS 0.10 rejects
+    // with the whole endpoint ("pid 75 (TYPE_INFORMATION) invalid"), and the TypeLookup it
+    // serves returned tp::msg::PlantTruth without its Pose2D member (measured, Fast DDS 2.9.1).
+    ts->auto_fill_type_information(false);
+    ts->auto_fill_type_object(true);
     const std::string type_name = ts.get_type_name();
     if (participant_->find_type(type_name).empty() &&
         ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {

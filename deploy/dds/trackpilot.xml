@@ -16,6 +16,17 @@
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
+      <!-- UDPv4 on loopback only (profile trackpilot_udp): participant ids 0-15 are announced to -->
+      <transport_descriptor>
+        <transport_id>tp_udp_lo</transport_id>
+        <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
+        <maxInitialPeersRange>16</maxInitialPeersRange>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="trackpilot" is_default_profile="true">
       <rtps>
@@ -30,6 +41,65 @@
             <leaseDuration><sec>4</sec></leaseDuration>
             <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
           </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+    <!-- trackpilot_statistics: as "trackpilot", and the participant publishes Fast DDS statistics
+         topics for monitoring tools (Fast DDS Monitor; tests/system_monitor reads one). Switch on
+         per process: give a service the command-line option participant-profile trackpilot_statistics.
+         Other ways: BusOptions::statistics (common/bus/bus.hpp), or Fast DDS's environment
+         variable FASTDDS_STATISTICS="PUBLICATION_THROUGHPUT_TOPIC;..." with any profile.
+         Cost: one more writer per listed topic, and their samples (latency topics: one per
+         matched reader and sample). Keep this profile's transports and discovery equal to
+         "trackpilot" above. -->
+    <participant profile_name="trackpilot_statistics">
+      <rtps>
+        <name>trackpilot</name>
+        <userTransports>
+          <transport_id>tp_shm</transport_id>
+          <transport_id>tp_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>4</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <propertiesPolicy>
+          <properties>
+            <property>
+              <name>fastdds.statistics</name>
+              <value>HISTORY_LATENCY_TOPIC;NETWORK_LATENCY_TOPIC;PUBLICATION_THROUGHPUT_TOPIC;SUBSCRIPTION_THROUGHPUT_TOPIC;RTPS_SENT_TOPIC;RTPS_LOST_TOPIC;HEARTBEAT_COUNT_TOPIC;ACKNACK_COUNT_TOPIC;DATA_COUNT_TOPIC;DISCOVERY_TOPIC</value>
+            </property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+    <!-- trackpilot_udp: UDPv4 on loopback only, no shared memory, unicast discovery to this host's
+         participants. Every packet, discovery included, goes over `lo`, so a capture tool
+         (Wireshark/tshark's RTPS dissector) sees the topic and type names, and another DDS
+         implementation on this host (Cyclone DDS, CYCLONEDDS_URI on 127.0.0.1, peer 127.0.0.1)
+         finds the participants without multicast. Used by tests/system_monitor. -->
+    <participant profile_name="trackpilot_udp">
+      <rtps>
+        <name>trackpilot</name>
+        <userTransports>
+          <transport_id>tp_udp_lo</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>4</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+          <!-- port 0: the well-known port of the domain and participant id -->
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address><port>0</port></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
         </builtin>
       </rtps>
     </participant>

@@ -18,6 +18,13 @@
 //     - [0.5, 1.0, 0.1]
 //     - [2.5, 1.0, 0.1]
 //
+// CSV mission files (*.csv): one way point per line, `x_m,y_m[,speed_m_s]`, an optional first
+// line naming the columns (x or x_m, y or y_m, speed or speed_m_s), blank lines and '#' comments
+// (whole lines or after the values) skipped. Every row has the header's column count (or the
+// first row's). Without a speed column every way point gets the default speed (0.1 m/s, the
+// paper's). The other mission fields take their defaults; the id is the file name without its
+// extension (characters other than [A-Za-z0-9_.-] become '_'). Errors give file:line.
+//
 // World frame: x along the bed's 6.0 m length, y across its 3.7 m width, origin at a bed corner,
 // yaw counter-clockwise from +x in (-pi, pi].
 #pragma once
@@ -90,8 +97,24 @@ void validate_mission(const Mission& m);
 /// starts every error message. Throws MissionError.
 Mission parse_mission_yaml(const std::string& text, const std::string& source_name);
 
-/// Reads and parses a mission file. Throws MissionError (also when the file cannot be read).
+/// Reads and parses a mission file, YAML or (by its .csv extension) CSV, and validates it.
+/// Throws MissionError (also when the file cannot be read).
 Mission load_mission_file(const std::string& path);
+
+/// As load_mission_file but without validate_mission: a file that parses is returned as it is,
+/// NaN, repeated points and all, so that check_feasibility (feasibility.hpp) can list every
+/// problem with its way point. Syntax errors still throw MissionError.
+Mission read_mission_file(const std::string& path);
+
+/// Default speed of a CSV mission without a speed column [m/s] (the paper's 0.1 m/s).
+constexpr double kCsvDefaultSpeed_m_s = 0.1;
+
+/// Parses CSV text (format above) into a mission with `id` and default fields. `source_name`
+/// starts every error message ("name:line: ..."). Validates unless `validate` is false.
+/// Throws MissionError.
+Mission parse_mission_csv(const std::string& text, const std::string& source_name,
+                          const std::string& id, bool validate = true,
+                          double default_speed_m_s = kCsvDefaultSpeed_m_s);
 
 /// Writes a mission in the format above; parse_mission_yaml(to_yaml(m)) gives m back.
 std::string to_yaml(const Mission& m);

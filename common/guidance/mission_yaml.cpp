@@ -1,6 +1,7 @@
 // The mission YAML reader and writer (format in mission.hpp).
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -12,7 +13,7 @@ namespace {
 
 class Reader {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
+  Reader(std::string source, bool validate) : source_(std::move(source)), validate_(validate) {}
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& why) const {
     const auto mark = at.Mark();
@@ -132,7 +133,7 @@ class Reader {
                              number(w[2], what + " speed_m_s")});
     }
     try {
-      validate_mission(m);
+      if (validate_) validate_mission(m);
     } catch (const MissionError& e) {
       throw MissionError(source_ + ": " + e.what());
     }
@@ -141,11 +142,10 @@ class Reader {
 
  private:
   std::string source_;
+  bool validate_ = true;
 };
 
-}  // namespace
-
-Mission parse_mission_yaml(const std::string& text, const std::string& source_name) {
+Mission parse_yaml(const std::string& text, const std::string& source_name, bool validate) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -156,20 +156,59 @@ Mission parse_mission_yaml(const std::string& text, const std::string& source_na
     throw MissionError(source_name + ": a mission must be a YAML mapping");
   }
   try {
-    return Reader(source_name).mission(root);
+    return Reader(source_name, validate).mission(root);
   } catch (const YAML::Exception& e) {  // e.g. a key that is not a scalar
     throw MissionError(source_name + ": " + e.what());
   }
 }
 
-Mission load_mission_file(const std::string& path) {
+bool is_csv(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && slash > dot)) return false;
+  std::string ext = path.substr(dot + 1);
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == "csv";
+}
+
+// The mission id of a CSV file: its name without folder and extension, made id-safe.
+std::string id_from_path(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  const auto dot = name.find_last_of('.');
+  if (dot != std::string::npos && dot > 0) name = name.substr(0, dot);
+  for (auto& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.') c = '_';
+  }
+  if (name.size() > kMaxMissionIdLength) name.resize(kMaxMissionIdLength);
+  return name.empty() ? "csv_mission" : name;
+}
+
+Mission load(const std::string& path, bool validate) {
   std::ifstream in(path);
   if (!in) {
     throw MissionError(path + ": cannot open the mission file");
   }
   std::ostringstream s;
   s << in.rdbuf();
-  return parse_mission_yaml(s.str(), path);
+  if (is_csv(path)) {
+    return parse_mission_csv(s.str(), path, id_from_path(path), validate);
+  }
+  return parse_yaml(s.str(), path, validate);
+}
+
+}  // namespace
+
+Mission parse_mission_yaml(const std::string& text, const std::string& source_name) {
+  return parse_yaml(text, source_name, true);
+}
+
+Mission load_mission_file(const std::string& path) {
+  return load(path, true);
+}
+
+Mission read_mission_file(const std::string& path) {
+  return load(path, false);
 }
 
 std::string to_yaml(const Mission& m) {

@@ -1,24 +1,40 @@
 // tp-station: upload and run missions, send commands, monitor the vehicle.
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
 #include <iostream>
 
 #include "bus/service.hpp"
 #include "guidance/mission.hpp"
 #include "station/station.hpp"
+#include "station/web.hpp"
 
 int main(int argc, char** argv) {
   tp::station::StationParams params;
   tp::params::Registry reg;
   params.declare(reg);
+  tp::station::WebParams web_params;
+  web_params.declare(reg);
+  std::string web_bind = "127.0.0.1";
+  int web_port = 8080, run_web_port = -1;
   std::string mission_file, out_dir, command;
   bool resume_after_link_loss = false;
+  bool force = false;
+  CLI::App* validate = nullptr;
   CLI::App* run = nullptr;
   CLI::App* upload = nullptr;
   CLI::App* cmd = nullptr;
   CLI::App* monitor = nullptr;
+  CLI::App* serve = nullptr;
   tp::bus::ServiceSpec spec{
-      "station", "trackpilot operator station", [&] { params.validate(); },
+      "station", "trackpilot operator station",
+      [&] {
+        params.validate();
+        web_params.validate();
+        // validate needs no bus: it ends here, after the parameters, before a participant.
+        if (validate && validate->parsed())
+          std::exit(tp::station::validate_mission_file(mission_file, params, std::cout));
+      },
       [&](CLI::App& app) {
         run = app.add_subcommand("run", "upload, arm, start and follow a mission to its end");
         run->add_option("mission", mission_file, "mission file (YAML)")
@@ -37,12 +53,33 @@ int main(int argc, char** argv) {
             ->required()
             ->check(CLI::IsMember({"arm", "disarm", "start", "pause", "resume", "abort"}));
         monitor = app.add_subcommand("monitor", "print vehicle state until Ctrl-C");
+        run->add_option("--web", run_web_port, "also serve the web page on this port (0: any)")
+            ->check(CLI::Range(0, 65535));
+        serve = app.add_subcommand("serve", "serve the web page (map, status, health, commands)");
+        serve->add_option("--port", web_port, "TCP port (0: any free port, printed)")
+            ->check(CLI::Range(0, 65535));
+        serve->add_option("--bind", web_bind, "address to listen on (default 127.0.0.1)");
+        serve->add_option("--mission", mission_file, "mission file the page shows and uploads")
+            ->check(CLI::ExistingFile);
+        validate = app.add_subcommand("validate",
+                                      "check a mission (YAML or CSV) before upload: "
+                                      "every finding with its way point; exit 1 on errors");
+        validate->add_option("mission", mission_file, "mission file (YAML or CSV)")
+            ->required()
+            ->check(CLI::ExistingFile);
+        validate->fallthrough();
+        for (auto* sc : {run, upload})
+          sc->add_flag("--force", force, "send a mission with feasibility errors anyway");
         app.require_subcommand(0, 1);
-        for (auto* sc : {run, upload, cmd, monitor}) sc->fallthrough();
+        for (auto* sc : {run, upload, cmd, monitor, serve}) sc->fallthrough();
       }};
   tp::guidance::Mission mission;
   int rc = 0;
   const int svc = tp::bus::run_service(argc, argv, spec, reg, [&](tp::bus::ServiceContext& ctx) {
+    if ((run && run->parsed()) || (upload && upload->parsed())) {
+      rc = tp::station::check_before_upload(mission_file, params, force);
+      if (rc != 0) return;
+    }
     if (!mission_file.empty()) {
       try {
         mission = tp::guidance::load_mission_file(mission_file);
@@ -53,8 +90,26 @@ int main(int argc, char** argv) {
       }
     }
     if (resume_after_link_loss) params.auto_resume = true;
+    if (serve && serve->parsed()) {
+      tp::station::WebServer web(ctx, params, web_params);
+      if (!mission_file.empty()) web.set_mission_file(mission);
+      rc = web.serve(web_bind, web_port);
+      return;
+    }
     tp::station::Station station(ctx, params);
-    if (run && run->parsed()) {
+    if (run && run->parsed() && run_web_port >= 0) {
+      tp::station::WebServer web(ctx, params, web_params);
+      web.set_mission_file(mission);
+      try {
+        const int port = web.start(web_bind, run_web_port);
+        std::cerr << "station: serving http://" << web_bind << ":" << port << "/" << std::endl;
+      } catch (const std::exception& e) {
+        std::cerr << "station: web: " << e.what() << "\n";
+        rc = 1;
+        return;
+      }
+      rc = station.run_mission(mission, out_dir);
+    } else if (run && run->parsed()) {
       rc = station.run_mission(mission, out_dir);
     } else if (upload && upload->parsed()) {
       rc = station.upload(mission);

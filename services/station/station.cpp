@@ -27,7 +27,18 @@ void StationParams::declare(tp::params::Registry& r, const std::string& p) {
            "run: wall time to wait for a lost link to come back before giving up")
       .add(p + "auto_resume", &auto_resume,
            "run: resume a mission the vehicle paused because of link loss once the link is back "
-           "(--resume-after-link-loss)");
+           "(--resume-after-link-loss)")
+      .add(p + "monitor.stale_after_s", &monitor.stale_after_s, "s", 0.1, 3600,
+           "monitor: a topic (NavState, PathStatus, a service's Health) not seen this long "
+           "(wall time) is stale")
+      .add(p + "monitor.fix_lost_s", &monitor.fix_lost_s, "s", 0.1, 3600,
+           "monitor: warn of a lost fix when NavState.since_fix_s or the time without a "
+           "PoseFix exceeds this")
+      .add(p + "monitor.eta_window_s", &monitor.eta_window_s, "s", 0.5, 3600,
+           "monitor: ETA = remaining / mean speed over this last wall time");
+  feasibility.vehicle.declare(r, "vehicle.");
+  feasibility.soil.declare(r, "soil.");
+  feasibility.declare(r, p + "feasibility.");
 }
 
 void StationParams::validate() const {
@@ -35,6 +46,69 @@ void StationParams::validate() const {
                       "station: heartbeat_period_s must stay below the shortest link-loss timeout");
   tp::params::require(link_wait_s > link_timeout_s,
                       "station: link_wait_s must be longer than link_timeout_s");
+  feasibility.validate();
+}
+
+namespace {
+
+void print_findings(const tp::guidance::FeasibilityReport& r, std::ostream& out,
+                    const std::string& prefix) {
+  for (const auto& f : r.findings) out << prefix << tp::guidance::to_string(f) << "\n";
+}
+
+std::string verdict(const tp::guidance::Mission& m, const tp::guidance::FeasibilityReport& r) {
+  std::ostringstream o;
+  o << "mission '" << m.id << "' (" << m.waypoints.size()
+    << " way points): " << (r.feasible() ? "feasible" : "NOT feasible") << ", " << r.errors()
+    << " error(s), " << r.warnings() << " warning(s)";
+  return o.str();
+}
+
+}  // namespace
+
+int validate_mission_file(const std::string& path, const StationParams& p, std::ostream& out) {
+  tp::guidance::Mission m;
+  try {
+    m = tp::guidance::read_mission_file(path);
+  } catch (const std::exception& e) {
+    out << "error: " << e.what() << "\n";
+    return 2;
+  }
+  const auto r = tp::guidance::check_feasibility(m, p.feasibility);
+  print_findings(r, out, "");
+  out << verdict(m, r) << std::endl;
+  return r.feasible() ? 0 : 1;
+}
+
+int check_before_upload(const std::string& path, const StationParams& p, bool force) {
+  tp::guidance::Mission m;
+  try {
+    m = tp::guidance::read_mission_file(path);
+  } catch (const std::exception& e) {
+    std::cerr << "station: mission rejected before upload: " << e.what() << "\n";
+    return 2;
+  }
+  const auto r = tp::guidance::check_feasibility(m, p.feasibility);
+  print_findings(r, std::cerr, "station: ");
+  try {
+    tp::guidance::validate_mission(m);
+  } catch (const tp::guidance::MissionError& e) {
+    std::cerr << "station: mission rejected before upload (guidance would refuse it, --force "
+                 "does not send it): "
+              << e.what() << "\n";
+    return 2;
+  }
+  if (!r.feasible()) {
+    if (!force) {
+      std::cerr << "station: " << verdict(m, r)
+                << "; not sent (fix it, or send it anyway with --force)\n";
+      return 2;
+    }
+    std::cerr << "station: --force: sending " << verdict(m, r) << "\n";
+  } else if (r.warnings() > 0) {
+    std::cerr << "station: " << verdict(m, r) << "\n";
+  }
+  return 0;
 }
 
 std::string describe(const msg::PathStatus& s) {
@@ -52,7 +126,8 @@ bool paused_by_link_loss(const msg::PathStatus& s) {
   return s.state() == msg::MS_PAUSED && s.reason().to_string().rfind("link lost", 0) == 0;
 }
 
-Station::Impl::Impl(bus::ServiceContext& c, const StationParams& params) : ctx(c), p(params) {
+Station::Impl::Impl(bus::ServiceContext& c, const StationParams& params)
+    : ctx(c), p(params), model(params.monitor, 0.0) {
   auto& b = ctx.bus;
   mission_w = b.writer<msg::Mission>(bus::topic::kMission, bus::qos::kMission);
   cmd_w = b.writer<msg::MissionCommand>(bus::topic::kMissionCommand, bus::qos::kCommands);
@@ -63,9 +138,64 @@ Station::Impl::Impl(bus::ServiceContext& c, const StationParams& params) : ctx(c
   truth_r = b.reader<msg::PlantTruth>(bus::topic::kPlantTruth, bus::qos::kState);
 }
 
+namespace {
+
+HealthLevel level_of(std::uint8_t state) {
+  switch (state) {
+    case msg::HEALTH_OK:
+      return HealthLevel::Ok;
+    case msg::HEALTH_WARN:
+      return HealthLevel::Warn;
+    case msg::HEALTH_ERROR:
+      return HealthLevel::Error;
+    case msg::HEALTH_STOPPED:
+      return HealthLevel::Stopped;
+    default:
+      return HealthLevel::Starting;
+  }
+}
+
+}  // namespace
+
+void Station::Impl::watch_vehicle() {
+  if (fix_r) return;
+  fix_r = ctx.bus.reader<msg::PoseFix>(bus::topic::kPoseFix, bus::qos::kSensors, false);
+  odo_r = ctx.bus.reader<msg::TrackOdometry>(bus::topic::kTrackOdometry, bus::qos::kSensors, false);
+}
+
+void Station::Impl::feed_nav(const msg::NavState& n) {
+  if (n.vehicle_id().to_string() != ctx.bus.vehicle_id()) return;
+  NavSample s;
+  s.x_m = n.pose().x_m();
+  s.y_m = n.pose().y_m();
+  s.yaw_rad = n.pose().yaw_rad();
+  s.speed_m_s = n.speed_m_s();
+  s.since_fix_s = n.since_fix_s();
+  s.valid = n.valid();
+  model.nav(s, wall_s());
+}
+
+void Station::Impl::poll_vehicle() {
+  const double t = wall_s();
+  if (fix_r) {
+    for (auto& f : fix_r->take())
+      if (f.vehicle_id().to_string() == ctx.bus.vehicle_id()) model.fix(t);
+  }
+  if (odo_r) {
+    for (auto& o : odo_r->take()) {
+      if (o.vehicle_id().to_string() != ctx.bus.vehicle_id()) continue;
+      static const GateState gates[] = {GateState::Disarmed, GateState::Idle, GateState::Active,
+                                        GateState::Stale, GateState::Stopping};
+      if (o.gate_state() <= msg::GATE_STOPPING) model.gate(gates[o.gate_state()], t);
+    }
+  }
+}
+
 void Station::Impl::poll_health() {
   for (auto& h : health_r->take()) {
     if (h.vehicle_id().to_string() != ctx.bus.vehicle_id()) continue;
+    model.health({h.service().to_string(), level_of(h.state()), h.last_error().to_string()},
+                 wall_s());
     auto it = health.find(h.service().to_string());
     const bool changed = it == health.end() || it->second.state() != h.state() ||
                          it->second.last_error().to_string() != h.last_error().to_string();
@@ -83,6 +213,17 @@ std::optional<msg::PathStatus> Station::Impl::poll_status() {
   std::optional<msg::PathStatus> out;
   for (auto& s : status_r->take()) {
     if (s.vehicle_id().to_string() == ctx.bus.vehicle_id()) out = s;
+  }
+  if (out) {
+    PathSample ps;
+    ps.mission_id = out->mission_id().to_string();
+    ps.state = bus::mission_state_name(out->state());
+    ps.progress = out->progress();
+    ps.cross_track_m = out->cross_track_m();
+    ps.remaining_m = out->remaining_m();
+    ps.reason = out->reason().to_string();
+    ps.paused_by_link_loss = paused_by_link_loss(*out);
+    model.path(ps, wall_s());
   }
   return out;
 }
@@ -167,13 +308,14 @@ int Station::command(const std::string& name) {
 
 int Station::monitor() {
   Impl& s = *impl_;
-  std::optional<msg::NavState> nav;
+  s.watch_vehicle();
   std::optional<msg::PathStatus> status;
   LinkWatch link(s.p.link_timeout_s, std::chrono::steady_clock::now());
   while (!s.ctx.stop.load()) {
     std::this_thread::sleep_for(1s);
     s.poll_health();
-    for (auto& n : s.nav_r->take()) nav = n;
+    for (auto& n : s.nav_r->take()) s.feed_nav(n);
+    s.poll_vehicle();
     const auto st = s.poll_status();
     if (st) status = st;
     const auto wall = std::chrono::steady_clock::now();
@@ -185,23 +327,12 @@ int Station::monitor() {
       std::cerr << "station: link back after " << std::fixed << std::setprecision(1)
                 << link.last_outage_s() << " s: " << describe(*status) << "\n";
     }
-    std::ostringstream line;
-    line << std::fixed << std::setprecision(2) << "t=" << time::to_seconds(s.now()) << " s";
-    if (status) {
-      line << "  " << status->mission_id() << " " << bus::mission_state_name(status->state()) << " "
-           << std::setprecision(0) << 100 * status->progress() << "%" << std::setprecision(3)
-           << " xte " << status->cross_track_m() << " m";
-    }
-    if (nav) {
-      line << std::setprecision(2) << "  pose (" << nav->pose().x_m() << ", " << nav->pose().y_m()
-           << ", " << std::setprecision(0) << nav->pose().yaw_rad() * 180 / M_PI << " deg)"
-           << (nav->valid() ? "" : " INVALID");
-    }
-    for (const auto& [name, h] : s.health)
-      line << "  " << name << ":" << bus::health_name(h.state());
-    if (link.lost())
-      line << std::setprecision(0) << "  LINK LOST (no status for " << link.silent_s(wall) << " s)";
-    std::cout << line.str() << std::endl;
+    const MonitorView v = s.monitor_view(link.lost(), link.silent_s(wall));
+    std::ostringstream out;
+    out << std::fixed << std::setprecision(1) << "t=" << time::to_seconds(s.now()) << " s\n";
+    for (const auto& l : v.lines) out << "  " << l << "\n";
+    for (const auto& w : v.warnings) out << "  WARNING: " << w << "\n";
+    std::cout << out.str() << std::flush;
   }
   return 0;
 }

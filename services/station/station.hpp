@@ -2,6 +2,7 @@
 // start, follow progress, and report how well the vehicle tracked the path.
 #pragma once
 
+#include <iosfwd>
 #include <memory>
 #include <optional>
 #include <string>
@@ -9,7 +10,9 @@
 
 #include "bus/service.hpp"
 #include "eval/run_eval.hpp"
+#include "guidance/feasibility.hpp"
 #include "guidance/mission.hpp"
+#include "station/monitor_model.hpp"
 
 namespace tp::station {
 
@@ -22,10 +25,24 @@ struct StationParams {
   double link_timeout_s = 3.0;        ///< wall time without PathStatus: the link counts as lost
   double link_wait_s = 300.0;         ///< run: wall time to wait for a lost link to come back
   bool auto_resume = false;  ///< run: resume a mission the vehicle paused for link loss, once back
+  /// Pre-upload checks: the vehicle and soil (vehicle.*, soil.*, deploy/config/vehicle.yaml)
+  /// and station.feasibility.* (limits, bed).
+  tp::guidance::FeasibilityParams feasibility;
+  MonitorConfig monitor;  ///< station.monitor.*: stale/fix/ETA thresholds of the monitor
 
   void declare(tp::params::Registry& r, const std::string& prefix = "station.");
   void validate() const;
 };
+
+/// tp-station validate: reads the mission file (YAML or CSV), prints every feasibility finding
+/// to `out` and a verdict line. Returns 0 when feasible (warnings allowed), 1 with errors, 2 when
+/// the file cannot be read or parsed.
+int validate_mission_file(const std::string& path, const StationParams& p, std::ostream& out);
+
+/// The check upload and run make first: prints the findings (stderr) and returns 0 when the
+/// mission may be sent, 2 when not. `force` sends a mission with feasibility errors anyway (its
+/// findings printed), but never one guidance would reject (NaN, repeated points, bad K*L, ...).
+int check_before_upload(const std::string& path, const StationParams& p, bool force);
 
 class Station {
  public:

@@ -72,7 +72,12 @@ struct Station::Impl {
   std::unique_ptr<bus::Reader<msg::NavState>> nav_r;
   std::unique_ptr<bus::Reader<msg::GuidanceReference>> ref_r;
   std::unique_ptr<bus::Reader<msg::PlantTruth>> truth_r;
+  // Only for the monitor's warnings (lost fix, motor_io failsafe); made by watch_vehicle().
+  std::unique_ptr<bus::Reader<msg::PoseFix>> fix_r;
+  std::unique_ptr<bus::Reader<msg::TrackOdometry>> odo_r;
   std::map<std::string, msg::Health> health;
+  std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
+  MonitorModel model;
   // Ids differ between station runs (several may talk to one vehicle over a mission), so an
   // answer to an earlier run's command is never taken for ours.
   std::uint32_t next_command_id =
@@ -84,6 +89,21 @@ struct Station::Impl {
   Impl(bus::ServiceContext& c, const StationParams& params);
 
   time::Nanos now() const { return std::max<time::Nanos>(ctx.clock.now(), 0); }
+  /// Wall seconds since the station started: the monitor model's time base.
+  double wall_s() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  }
+  /// Subscribes to PoseFix and TrackOdometry as well (monitor and run).
+  void watch_vehicle();
+  /// Feeds the monitor model: a NavState of any vehicle (others are skipped).
+  void feed_nav(const msg::NavState& n);
+  /// Takes PoseFix and TrackOdometry (if watched) into the monitor model.
+  void poll_vehicle();
+  /// The monitor model's view now, the link state given.
+  MonitorView monitor_view(bool link_lost, double silent_s) {
+    model.link(link_lost, silent_s);
+    return model.view(wall_s());
+  }
   void poll_health();
   /// Newest PathStatus of our vehicle seen during this call, if any.
   std::optional<msg::PathStatus> poll_status();

@@ -103,6 +103,9 @@ class LinkResync {
 
 int Station::run_mission(const tp::guidance::Mission& m, const std::string& out_dir) {
   Impl& s = *impl_;
+  // No watch_vehicle() here: run keeps off the sensor-rate topics (PoseFix, TrackOdometry at
+  // 100 Hz) so it adds no load to the vehicle's loop; motor_io's failsafes reach it via Health
+  // and a lost fix via NavState.since_fix_s.
   if (int rc = s.upload(m); rc != 0) return rc;
   if (!s.command_and_wait(msg::CMD_ARM, m.id)) return 3;
   // As an operator would: start only once the navigation solution has been valid for a while
@@ -139,7 +142,11 @@ int Station::run_mission(const tp::guidance::Mission& m, const std::string& out_
     seen = s.ctx.bus.notifier().wait(seen, 50ms);
     const time::Nanos now = s.now();
     s.poll_health();
-    for (auto& n : s.nav_r->take()) nav = n;
+    for (auto& n : s.nav_r->take()) {
+      s.feed_nav(n);
+      nav = n;
+    }
+    s.poll_vehicle();
     for (auto& r : s.ref_r->take()) ref = r;
     const auto wall = std::chrono::steady_clock::now();
     const auto arrived = s.poll_status();
@@ -191,7 +198,15 @@ int Station::run_mission(const tp::guidance::Mission& m, const std::string& out_
                 << std::setprecision(0) << 100 * status->progress() << " %  segment "
                 << status->segment() << "  cross-track " << std::setprecision(3)
                 << status->cross_track_m() << " m  remaining " << std::setprecision(2)
-                << status->remaining_m() << " m\n";
+                << status->remaining_m() << " m";
+      const MonitorView v = s.monitor_view(link.lost(), link.silent_s(wall));
+      if (v.eta_s) {
+        std::cerr << "  ETA " << std::setprecision(0) << *v.eta_s << " s";
+      } else {
+        std::cerr << "  ETA --";
+      }
+      std::cerr << "\nstation:   " << v.lines.front() << "\nstation:   " << v.lines.back() << "\n";
+      for (const auto& w : v.warnings) std::cerr << "station: WARNING: " << w << "\n";
       next_progress = now + time::from_seconds(s.p.progress_period_s);
     }
     if (status && status->mission_id().to_string() == m.id) {

@@ -3,7 +3,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(TP_IDL_FILES header drive nav mission system camera)
+set(TP_IDL_FILES header drive nav mission system camera test_rig)
 set(TP_IDL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(TP_IDL_GEN_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/gen_include)
 set(_sources "")

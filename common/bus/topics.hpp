@@ -20,6 +20,7 @@ inline constexpr const char* kHealth = "tp/diag/health";
 inline constexpr const char* kClock = "tp/sim/clock";
 inline constexpr const char* kPlantTruth = "tp/sim/truth";
 inline constexpr const char* kCameraFrame = "tp/vision/frame";
+inline constexpr const char* kDrawbarPull = "tp/test_rig/drawbar_pull";  // sensors QoS
 }  // namespace topic
 
 /// QoS classes. Each names a <data_writer> profile "<class>.writer" and a <data_reader> profile

@@ -11,6 +11,8 @@
 #include <msg/navPubSubTypes.h>
 #include <msg/system.h>
 #include <msg/systemPubSubTypes.h>
+#include <msg/test_rig.h>
+#include <msg/test_rigPubSubTypes.h>
 
 namespace tp::bus {
 
@@ -39,6 +41,7 @@ TP_BUS_TYPE(Clock);
 TP_BUS_TYPE(Health);
 TP_BUS_TYPE(PlantTruth);
 TP_BUS_TYPE(CameraFrame);
+TP_BUS_TYPE(DrawbarPull);
 
 #undef TP_BUS_TYPE
 

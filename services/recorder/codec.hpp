@@ -21,7 +21,7 @@ using AllTypes =
     std::tuple<msg::TrackSpeedCommand, msg::TrackOdometry, msg::YawRate, msg::MotorDrive,
                msg::DriveFeedback, msg::GyroSample, msg::PoseFix, msg::NavState, msg::Mission,
                msg::MissionCommand, msg::GuidanceReference, msg::PathStatus, msg::Clock,
-               msg::Health, msg::PlantTruth, msg::CameraFrame>;
+               msg::Health, msg::PlantTruth, msg::CameraFrame, msg::DrawbarPull>;
 
 /// The DDS type name of T, e.g. "tp::msg::NavState".
 template <class T>

@@ -216,6 +216,12 @@ void visit(S& s, const msg::CameraFrame& m) {
   s("encoding", m.encoding());
   visit_size(s, m.data(), "data");
 }
+template <class S>
+void visit(S& s, const msg::DrawbarPull& m) {
+  visit_head(s, m);
+  s("force_n", m.force_n());
+  s("lateral_n", m.lateral_n());
+}
 
 }  // namespace
 

@@ -28,6 +28,7 @@ const std::vector<TopicSpec>& trackpilot_topics() {
       {t::kClock, type_name_of<msg::Clock>(), q::kClock},
       {t::kPlantTruth, type_name_of<msg::PlantTruth>(), q::kState},
       {t::kCameraFrame, type_name_of<msg::CameraFrame>(), q::kFrames},
+      {t::kDrawbarPull, type_name_of<msg::DrawbarPull>(), q::kSensors},
   };
   return all;
 }

@@ -21,7 +21,11 @@ void PlantConfig::declare(tp::params::Registry& r) {
            "publish the sensor model's pose fixes (off when vision or acoustics provide them)")
       .add("plant.start_x_m", &start_x_m, "m", -1e4, 1e4, "start position x, world frame")
       .add("plant.start_y_m", &start_y_m, "m", -1e4, 1e4, "start position y, world frame")
-      .add("plant.start_yaw_rad", &start_yaw_rad, "rad", -M_PI, M_PI, "start heading");
+      .add("plant.start_yaw_rad", &start_yaw_rad, "rad", -M_PI, M_PI, "start heading")
+      .add("plant.drawbar_rate_hz", &drawbar_rate_hz, "Hz", 0, 1000,
+           "load cell (DrawbarPull: hose pull in the body frame) rate; 0 = no load cell")
+      .add("plant.drawbar_noise_std_n", &drawbar_noise_std_n, "N", 0, 1000,
+           "load cell white noise, standard deviation");
 }
 
 void PlantConfig::validate() const {

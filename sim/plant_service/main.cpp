@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <random>
 #include <thread>
 
 #include "bus/service.hpp"
@@ -33,6 +34,10 @@ class PlantNode {
     gyro_w_ = b.writer<tp::msg::GyroSample>(tp::bus::topic::kGyroSample, tp::bus::qos::kSensors);
     fix_w_ = b.writer<tp::msg::PoseFix>(tp::bus::topic::kPoseFix, tp::bus::qos::kSensors);
     truth_w_ = b.writer<tp::msg::PlantTruth>(tp::bus::topic::kPlantTruth, tp::bus::qos::kState);
+    if (p.drawbar_rate_hz > 0) {
+      drawbar_w_ =
+          b.writer<tp::msg::DrawbarPull>(tp::bus::topic::kDrawbarPull, tp::bus::qos::kSensors);
+    }
     plant_.reset(p.start_x_m, p.start_y_m, p.start_yaw_rad);
   }
 
@@ -40,7 +45,9 @@ class PlantNode {
     const tp::time::Nanos dt = tp::time::from_seconds(1.0 / p_.rate_hz);
     const tp::time::Nanos clock_period = tp::time::from_seconds(p_.clock_period_s);
     const tp::time::Nanos truth_period = tp::time::from_seconds(1.0 / p_.truth_rate_hz);
-    tp::time::Nanos t = 0, next_clock = 0, next_truth = 0;
+    const tp::time::Nanos drawbar_period =
+        p_.drawbar_rate_hz > 0 ? tp::time::from_seconds(1.0 / p_.drawbar_rate_hz) : 0;
+    tp::time::Nanos t = 0, next_clock = 0, next_truth = 0, next_drawbar = 0;
     const auto wall0 = std::chrono::steady_clock::now();
     std::cerr << "plant: start at (" << p_.start_x_m << ", " << p_.start_y_m << ", "
               << p_.start_yaw_rad << " rad), real-time factor " << p_.real_time_factor << "\n";
@@ -53,6 +60,10 @@ class PlantNode {
       if (t >= next_truth) {
         publish_truth(t);
         next_truth += truth_period;
+      }
+      if (drawbar_w_ && t >= next_drawbar) {
+        publish_drawbar(t);
+        next_drawbar += drawbar_period;
       }
       if (t >= next_clock) {
         tp::msg::Clock c;
@@ -133,6 +144,19 @@ class PlantNode {
     truth_w_->publish(m, t);
   }
 
+  // The load cell: the hose pull of the plant's hose model, resolved in the body frame.
+  void publish_drawbar(tp::time::Nanos t) {
+    const auto& s = plant_.state();
+    const double c = std::cos(s.yaw_rad), sn = std::sin(s.yaw_rad);
+    const double fx_body = c * s.hose_fx_n + sn * s.hose_fy_n;
+    const double fy_body = -sn * s.hose_fx_n + c * s.hose_fy_n;
+    tp::msg::DrawbarPull m;
+    const double sd = p_.drawbar_noise_std_n;
+    m.force_n(-fx_body + sd * unit_noise_(rng_));
+    m.lateral_n(fy_body + sd * unit_noise_(rng_));
+    drawbar_w_->publish(m, t);
+  }
+
   tp::bus::ServiceContext& ctx_;
   PlantServiceParams p_;
   tp::sim::Plant plant_;
@@ -144,6 +168,9 @@ class PlantNode {
   std::unique_ptr<tp::bus::Writer<tp::msg::GyroSample>> gyro_w_;
   std::unique_ptr<tp::bus::Writer<tp::msg::PoseFix>> fix_w_;
   std::unique_ptr<tp::bus::Writer<tp::msg::PlantTruth>> truth_w_;
+  std::unique_ptr<tp::bus::Writer<tp::msg::DrawbarPull>> drawbar_w_;
+  std::mt19937 rng_{static_cast<std::mt19937::result_type>(p_.sensors.seed) + 7919u};
+  std::normal_distribution<double> unit_noise_{0.0, 1.0};
   double left_ = 0, right_ = 0;
   bool enable_ = false;
   tp::time::Nanos last_drive_ = -1;

@@ -190,7 +190,7 @@ TEST(RecorderCodec, GarbageIsRejectedWithTheTypeName) {
 
 TEST(RecorderTopics, EveryTopicTypeIsKnownAndSelectionChecksNames) {
   const auto& all = trackpilot_topics();
-  EXPECT_EQ(all.size(), 16u);
+  EXPECT_EQ(all.size(), 17u);  // + tp/test_rig/drawbar_pull
   std::set<std::string> names;
   for (const auto& t : all) {
     names.insert(t.name);

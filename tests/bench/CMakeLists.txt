@@ -28,3 +28,41 @@ if(TARGET tp_bus AND TARGET tp_config AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ben
   target_compile_definitions(bench_loop_jitter PRIVATE TP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(bench_loop_jitter PRIVATE tp_bus tp_config CLI11::CLI11)
 endif()
+if(TARGET tp_bus AND TARGET tp_sil AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_system.cpp)
+  add_executable(bench_system bench_system.cpp)
+  target_compile_definitions(bench_system PRIVATE TP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(bench_system PRIVATE tp_bus tp_sil CLI11::CLI11)
+endif()
+# Smoke tests (label bench): each system benchmark in a very short mode; they fail when a program
+# fails or prints a figure that is not finite. Not timed: the figures are not checked.
+if(TARGET bench_system)
+  foreach(_svc tp-plant tp-motor-io tp-fusion tp-guidance tp-control tp-station)
+    if(TARGET ${_svc})
+      add_dependencies(bench_system ${_svc})
+    endif()
+  endforeach()
+endif()
+set(_tp_bench_not_finite "(^|[ \t])-?(nan|inf)([ \t]|$)")
+if(TARGET bench_bus_chain)
+  add_test(NAME bench_bus_chain_smoke
+           COMMAND bench_bus_chain --samples 20 --warmup 10 --gap-us 0 --out
+                   ${CMAKE_CURRENT_BINARY_DIR}/bench_bus_chain_smoke.md)
+  set_tests_properties(bench_bus_chain_smoke PROPERTIES LABELS bench TIMEOUT 60
+                       FAIL_REGULAR_EXPRESSION "${_tp_bench_not_finite}")
+endif()
+if(TARGET bench_loop_jitter)
+  add_test(NAME bench_loop_jitter_smoke
+           COMMAND bench_loop_jitter --seconds 0.5 --out
+                   ${CMAKE_CURRENT_BINARY_DIR}/bench_loop_jitter_smoke.md)
+  set_tests_properties(bench_loop_jitter_smoke PROPERTIES LABELS bench TIMEOUT 30
+                       FAIL_REGULAR_EXPRESSION "${_tp_bench_not_finite}")
+endif()
+if(TARGET bench_system)
+  add_test(NAME bench_system_smoke
+           COMMAND bench_system --mission ${PROJECT_SOURCE_DIR}/deploy/missions/lane_change_0p1.yaml
+                   --only sil,resources,startup --resource-rtf 2 --resource-window 1
+                   --startup-reps 1
+                   --sil-repeats 1 --out ${CMAKE_CURRENT_BINARY_DIR}/bench_system_smoke.md)
+  set_tests_properties(bench_system_smoke PROPERTIES LABELS bench TIMEOUT 180 RUN_SERIAL TRUE
+                       FAIL_REGULAR_EXPRESSION "${_tp_bench_not_finite}")
+endif()

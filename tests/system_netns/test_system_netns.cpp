@@ -211,21 +211,32 @@ TEST_F(AcrossHosts, LaneChangeCompletesFromTheSurfaceHost) {
   // five services (transient local) as soon as discovery over the tether is done.
   monitor_ = station({"monitor"}, "monitor.log", "system");
   const std::vector<std::string> wanted{"lane_change_0p1 loaded",
-                                        "control:ok",
-                                        "fusion:ok",
-                                        "guidance:ok",
-                                        "motor_io:ok",
-                                        "plant:ok"};
+                                        "control=OK",
+                                        "fusion=OK",
+                                        "guidance=OK",
+                                        "motor_io=OK",
+                                        "plant=OK"};
+  // The monitor prints a block per tick: a "t=" line, then indented vehicle/path/health lines.
   std::string line, last;
   const auto until = std::chrono::steady_clock::now() + 15s;
   while (line.empty() && std::chrono::steady_clock::now() < until) {
     std::istringstream in(slurp(dir_ + "/monitor.log"));
-    for (std::string l; line.empty() && std::getline(in, l);) {
-      if (l.rfind("t=", 0) != 0) continue;
-      last = l;
+    std::vector<std::string> blocks;
+    for (std::string l; std::getline(in, l);) {
+      if (l.rfind("t=", 0) == 0) {
+        blocks.push_back(l);
+      } else if (!blocks.empty() && l.rfind("  ", 0) == 0) {
+        blocks.back() += "\n" + l;
+      }
+    }
+    for (const auto& b : blocks) {
+      last = b;
       bool all = true;
-      for (const auto& w : wanted) all = all && l.find(w) != std::string::npos;
-      if (all) line = l;
+      for (const auto& w : wanted) all = all && b.find(w) != std::string::npos;
+      if (all) {
+        line = b;
+        break;
+      }
     }
     std::this_thread::sleep_for(100ms);
   }

@@ -412,26 +412,6 @@ TEST(StationWeb, PageShowsTheVehicleAndDrivesTheMission) {
         25s);
     return a;
   };
-  // start and resume need valid navigation: on a loaded machine the vehicle may lose it for a
-  // moment (and pause itself); then the page shows the refusal, and the operator clicks again
-  // once the bus says the navigation is back.
-  auto click_when_nav_ok = [&](const std::string& cmd) {
-    std::string a = click_and_answer(cmd);
-    for (int i = 0; i < 3 && a.find("refused") != std::string::npos &&
-                    a.find("navigation") != std::string::npos;
-         ++i) {
-      std::cout << "retrying '" << cmd << "' after: " << a << "\n";
-      eventually(
-          [&] {
-            const auto n = bus_nav();
-            return n && n->valid();
-          },
-          15s);
-      std::this_thread::sleep_for(500ms);
-      a = click_and_answer(cmd);
-    }
-    return a;
-  };
   auto page_state_is = [&](const std::string& st) {
     return eventually([&] { return wd->text("#state") == st; }, 10s);
   };
@@ -440,24 +420,21 @@ TEST(StationWeb, PageShowsTheVehicleAndDrivesTheMission) {
   EXPECT_EQ(click_and_answer("arm"), "arm: accepted (ARMED)") << logs();
   EXPECT_TRUE(page_state_is("ARMED"));
   EXPECT_EQ(bus_status()->state(), tp::msg::MS_ARMED);
-  EXPECT_EQ(click_when_nav_ok("start"), "start: accepted (RUNNING)") << logs();
+  EXPECT_EQ(click_and_answer("start"), "start: accepted (RUNNING)") << logs();
   ASSERT_TRUE(page_state_is("RUNNING")) << logs();
-  // When the vehicle pauses itself (nav lost on a loaded machine), the operator resumes it
-  // from the page, as the page's reason field tells.
-  int self_pauses = 0;
+  std::string self_paused;
   ASSERT_TRUE(eventually(
       [&] {
-        if (wd->text("#state") == "PAUSED" && wd->text("#reason").rfind("nav lost", 0) == 0 &&
-            self_pauses < 2) {
-          ++self_pauses;
-          std::cout << "the vehicle paused itself (" << wd->text("#reason")
-                    << "): resuming from the page\n";
-          click_when_nav_ok("resume");
+        if (wd->text("#state") == "PAUSED") {
+          self_paused = wd->text("#reason");
+          return true;
         }
         return number(wd->text("#progress")) > 15.0 && wd->text("#state") == "RUNNING";
       },
       40s))
       << diag();
+  ASSERT_TRUE(self_paused.empty()) << "the vehicle paused itself: " << self_paused << "\n"
+                                   << diag();
   {
     const auto st = bus_status();
     ASSERT_TRUE(st);
@@ -480,7 +457,7 @@ TEST(StationWeb, PageShowsTheVehicleAndDrivesTheMission) {
   // pause: it stops where it is.
   EXPECT_EQ(click_and_answer("pause"), "pause: accepted (PAUSED)") << logs();
   EXPECT_TRUE(page_state_is("PAUSED"));
-  // "paused by operator", or "nav lost ..." when the vehicle paused itself just before.
+  // The page shows the reason the bus gives ("paused by operator").
   EXPECT_TRUE(
       eventually([&] { return wd->text("#reason") == bus_status()->reason().to_string(); }, 5s))
       << wd->text("#reason") << " vs " << bus_status()->reason();
@@ -494,7 +471,7 @@ TEST(StationWeb, PageShowsTheVehicleAndDrivesTheMission) {
   EXPECT_TRUE(eventually([&] { return pose_matches(0.02); }, 5s)) << logs();
 
   // resume: it goes on.
-  EXPECT_EQ(click_when_nav_ok("resume"), "resume: accepted (RUNNING)") << logs();
+  EXPECT_EQ(click_and_answer("resume"), "resume: accepted (RUNNING)") << logs();
   EXPECT_TRUE(eventually(
       [&] {
         const auto st = bus_status();

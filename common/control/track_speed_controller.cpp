@@ -1,4 +1,5 @@
 #include "control/track_speed_controller.hpp"
+#include "math/angle.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -47,9 +48,7 @@ ControlOutput invalid(std::string reason) {
 }  // namespace
 
 double wrap_angle_rad(double angle_rad) {
-  double a = std::remainder(angle_rad, 2.0 * kPi);  // [-pi, pi]
-  if (a <= -kPi) a += 2.0 * kPi;
-  return a;
+  return tp::math::wrap_angle_rad(angle_rad);
 }
 
 void ControllerParams::declare(tp::params::Registry& r, const std::string& p) {

@@ -1,4 +1,5 @@
 #include "estimation/track_model.hpp"
+#include "math/angle.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,11 +30,7 @@ double wrap_angle(double a) {
   if (!std::isfinite(a)) {
     return 0.0;
   }
-  double w = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
-  if (w <= -kPi) {
-    w += 2.0 * kPi;
-  }
-  return w;
+  return tp::math::wrap_angle_rad(a);
 }
 
 double kinematic_speed(const StateVector& x, double wl, double wr,

@@ -1,4 +1,5 @@
 #include "guidance/path.hpp"
+#include "math/angle.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -22,11 +23,7 @@ double wrap_angle_rad(double a_rad) {
   if (!std::isfinite(a_rad)) {
     throw std::invalid_argument("wrap_angle_rad: non-finite angle");
   }
-  double a = std::remainder(a_rad, 2 * kPi);  // [-pi, pi]
-  if (a <= -kPi) {
-    a += 2 * kPi;
-  }
-  return a;
+  return tp::math::wrap_angle_rad(a_rad);
 }
 
 Path::Path(std::vector<Waypoint> waypoints) : wp_(std::move(waypoints)) {

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "math/angle.hpp"
 #include "vision/family_handle.hpp"
 #include "vision/types.hpp"
 
@@ -41,11 +42,7 @@ const char* to_string(VisionStatus s) {
 }
 
 double wrap_angle_rad(double a_rad) {
-  double w = std::remainder(a_rad, 2.0 * M_PI);  // [-pi, pi]
-  if (w <= -M_PI) {
-    w += 2.0 * M_PI;
-  }
-  return w;
+  return tp::math::wrap_angle_rad(a_rad);
 }
 
 namespace detail {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "math/angle.hpp"
 #include "vehicle/kinematics.hpp"
 
 namespace tp::sim {
@@ -16,9 +17,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 double wrap_angle_rad(double a) {
   if (!std::isfinite(a)) throw std::invalid_argument("wrap_angle_rad: angle is not finite");
-  double w = std::remainder(a, 2.0 * kPi);
-  if (w <= -kPi) w += 2.0 * kPi;
-  return w;
+  return tp::math::wrap_angle_rad(a);
 }
 
 Plant::Plant(const PlantParams& p) : p_(p) {

@@ -553,8 +553,13 @@ int main(int argc, char** argv) {
           runs.back().load = load;
         }
         tp::bench::Table t;
-        t.head = {"--rtf",  "outcome (station)", "bus s",
-                  "wall s", "measured bus/wall", "cross-track max m"};
+        t.head = {"--rtf",
+                  "outcome (station)",
+                  "bus s",
+                  "wall s",
+                  "measured bus/wall",
+                  "cross-track max m",
+                  "load avg 1/5/15 min"};
         double best = 0;
         for (const auto& r : runs) {
           const bool ok = r.station_rc == 0;

@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
             ->required()
             ->check(CLI::ExistingFile);
         validate->fallthrough();
-        for (auto* sc : {run, upload})
+        for (auto* sc : {run, upload, serve})
           sc->add_flag("--force", force, "send a mission with feasibility errors anyway");
         app.require_subcommand(0, 1);
         for (auto* sc : {run, upload, cmd, monitor, serve}) sc->fallthrough();
@@ -76,7 +76,9 @@ int main(int argc, char** argv) {
   tp::guidance::Mission mission;
   int rc = 0;
   const int svc = tp::bus::run_service(argc, argv, spec, reg, [&](tp::bus::ServiceContext& ctx) {
-    if ((run && run->parsed()) || (upload && upload->parsed())) {
+    // The page's upload button sends the --mission file: it is checked like upload's.
+    if ((run && run->parsed()) || (upload && upload->parsed()) ||
+        (serve && serve->parsed() && !mission_file.empty())) {
       rc = tp::station::check_before_upload(mission_file, params, force);
       if (rc != 0) return;
     }

@@ -497,6 +497,7 @@ int main(int argc, char** argv) {
     for (const auto& v : variants)
       for (int k = 0; k < 4; ++k)
         relays.push_back(std::make_unique<tp::bench::Child>(
+            "relay_" + v + "_" + std::to_string(k),
             std::vector<std::string>{
                 tp::bench::self_exe(), "--relay-variant", v, "--relay-hop", std::to_string(k),
                 "--relay-records", dir + "/" + v + "_" + std::to_string(k) + ".rec", "--domain-tp",

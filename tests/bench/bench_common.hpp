@@ -22,6 +22,8 @@
 #include <thread>
 #include <vector>
 
+#include "../system/stack.hpp"
+
 namespace tp::bench {
 
 /// CLOCK_MONOTONIC [ns]: one host, so one clock for every process of a benchmark.
@@ -137,62 +139,8 @@ inline void write_file(const std::string& path, const std::string& text) {
   if (!f) throw std::runtime_error("error writing " + path);
 }
 
-/// A child process (fork + execv), its output to `log`; SIGTERM then SIGKILL on destruction.
-class Child {
- public:
-  Child(const std::vector<std::string>& argv, const std::string& log) {
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    start_ns_ = mono_ns();
-    pid_ = fork();
-    if (pid_ < 0) throw std::runtime_error("fork failed");
-    if (pid_ == 0) {
-      std::FILE* f = std::fopen(log.c_str(), "w");
-      if (f) {
-        dup2(fileno(f), 1);
-        dup2(fileno(f), 2);
-      }
-      execv(args[0], args.data());
-      _exit(127);
-    }
-  }
-  ~Child() { stop(); }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  pid_t pid() const { return pid_; }
-  std::int64_t start_ns() const { return start_ns_; }
-  /// Exit code (128 + signal) once it has exited, waiting up to `timeout`.
-  std::optional<int> wait(std::chrono::milliseconds timeout) {
-    if (status_) return status_;
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    do {
-      int st = 0;
-      if (waitpid(pid_, &st, WNOHANG) == pid_) {
-        status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-        return status_;
-      }
-      if (timeout.count() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    } while (std::chrono::steady_clock::now() < until);
-    return std::nullopt;
-  }
-  bool alive() { return !wait(std::chrono::milliseconds(0)); }
-  /// SIGTERM (SIGINT for launch.sh, which traps both), then SIGKILL after `grace`.
-  void stop(int sig = SIGTERM, std::chrono::milliseconds grace = std::chrono::milliseconds(5000)) {
-    if (status_ || pid_ <= 0) return;
-    ::kill(pid_, sig);
-    if (!wait(grace)) {
-      ::kill(pid_, SIGKILL);
-      wait(std::chrono::milliseconds(2000));
-    }
-  }
-
- private:
-  pid_t pid_ = -1;
-  std::int64_t start_ns_ = 0;
-  std::optional<int> status_;
-};
+/// A child process: the system tests' one (tests/system/stack.hpp).
+using Child = tp::systest::Process;
 
 /// This executable's path (to start itself in another role).
 inline std::string self_exe() {

@@ -164,7 +164,7 @@ std::unique_ptr<tp::bench::Child> launch(const std::string& set, int domain, dou
     argv.push_back("--start-from");
     argv.push_back(mission);
   }
-  return std::make_unique<tp::bench::Child>(argv, logs + "/launch.log");
+  return std::make_unique<tp::bench::Child>("launch", argv, logs + "/launch.log");
 }
 
 /// Waits until every service of a set runs under launch.sh (its children, by executable name;
@@ -262,7 +262,7 @@ RtfRun fly(tp::bus::Bus& bus, StatusLog& status, const std::string& mission, dou
     services = wait_services(*l, kSimSet, 10);
     std::vector<std::string> argv{g_bin + "/tp-station", "run", mission};
     for (const auto& a : common_args(bus.domain_id())) argv.push_back(a);
-    tp::bench::Child station(argv, logs + "/station.log");
+    tp::bench::Child station("station", argv, logs + "/station.log");
     std::vector<pid_t> watched = services;
     watched.push_back(station.pid());
     // Wait for the mission to run, then take the resource window.

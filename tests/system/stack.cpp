@@ -30,23 +30,30 @@ std::string bin_dir() {
 }
 
 Process::Process(const std::string& name, const std::vector<std::string>& argv,
-                 const std::string& log)
+                 const std::string& log, const std::map<std::string, std::string>& env)
     : name_(name), log_(log) {
+  if (argv.empty()) throw std::invalid_argument("Process " + name + ": empty argv");
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  const pid_t parent = getpid();
+  start_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                  std::chrono::steady_clock::now().time_since_epoch())
+                  .count();
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error("fork failed");
   if (pid_ == 0) {
     // Die with the test: a crashed or killed test must not leave services running (and loading
-    // the machine) after it.
+    // the machine) after it. SIGTERM lets launch.sh stop its own services cleanly.
     prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(126);  // the parent died before prctl
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
       dup2(fd, 1);
       dup2(fd, 2);
     }
-    execv(args[0], args.data());
+    for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
+    execvp(args[0], args.data());
     _exit(127);
   }
 }
@@ -74,10 +81,10 @@ std::optional<int> Process::wait(std::chrono::milliseconds timeout) {
   return std::nullopt;
 }
 
-void Process::terminate() {
+void Process::stop(int sig, std::chrono::milliseconds grace) {
   if (status_ || pid_ <= 0) return;
-  ::kill(pid_, SIGTERM);
-  if (!wait(std::chrono::seconds(3))) {
+  ::kill(pid_, sig);
+  if (!wait(grace)) {
     ::kill(pid_, SIGKILL);
     wait(std::chrono::seconds(2));
   }

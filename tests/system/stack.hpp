@@ -4,7 +4,10 @@
 
 #include <sys/types.h>
 
+#include <csignal>
+
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -16,23 +19,37 @@ namespace tp::systest {
 std::string source_dir();
 std::string bin_dir();
 
+/// A child process (fork + execvp) with its output in `log` and `env` added to its environment.
+/// It dies with the test (PR_SET_PDEATHSIG); the destructor stops it (SIGTERM, then SIGKILL after
+/// the stop grace). Used by the system tests, the two-host test and the benchmark programs.
 class Process {
  public:
-  Process(const std::string& name, const std::vector<std::string>& argv, const std::string& log);
+  Process(const std::string& name, const std::vector<std::string>& argv, const std::string& log,
+          const std::map<std::string, std::string>& env = {});
   ~Process();
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
   bool alive();
   /// Waits for exit up to `timeout`; returns the exit code (128 + signal), or nullopt.
   std::optional<int> wait(std::chrono::milliseconds timeout);
-  void terminate();  ///< SIGTERM, then SIGKILL after 3 s
-  void kill_now();   ///< SIGKILL (a crash, as far as the others can tell)
+  /// Sends `sig`, then SIGKILL if it has not exited after `grace`.
+  void stop(int sig = SIGTERM, std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
+  void terminate() { stop(SIGTERM, grace_); }  ///< SIGTERM, then SIGKILL after the stop grace
+  void terminate(std::chrono::milliseconds grace) { stop(SIGTERM, grace); }
+  void kill_now();  ///< SIGKILL (a crash, as far as the others can tell)
+  /// How long terminate() and the destructor wait after SIGTERM (3 s unless set).
+  void set_stop_grace(std::chrono::milliseconds g) { grace_ = g; }
   const std::string& name() const { return name_; }
   const std::string& log() const { return log_; }
+  pid_t pid() const { return pid_; }
+  /// CLOCK_MONOTONIC [ns] just before the fork.
+  std::int64_t start_ns() const { return start_ns_; }
 
  private:
   std::string name_, log_;
   pid_t pid_ = -1;
+  std::int64_t start_ns_ = 0;
+  std::chrono::milliseconds grace_{3000};
   std::optional<int> status_;
 };
 

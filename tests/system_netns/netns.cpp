@@ -77,55 +77,6 @@ int run_command(const std::vector<std::string>& argv, std::string* output) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
-Child::Child(const std::vector<std::string>& argv, const std::string& log,
-             const std::map<std::string, std::string>& env)
-    : log_(log) {
-  const pid_t parent = getpid();
-  pid_ = fork();
-  if (pid_ < 0) throw std::runtime_error("fork failed");
-  if (pid_ == 0) {
-    // SIGTERM lets launch.sh stop its services cleanly if the test dies.
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(126);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-    }
-    for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
-    auto args = c_args(argv);
-    execvp(args[0], args.data());
-    _exit(127);
-  }
-}
-
-Child::~Child() {
-  terminate();
-}
-
-std::optional<int> Child::wait(std::chrono::milliseconds timeout) {
-  if (status_ || pid_ <= 0) return status_;
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  do {
-    int st = 0;
-    if (waitpid(pid_, &st, WNOHANG) == pid_) {
-      status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-      return status_;
-    }
-    if (timeout.count() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  } while (std::chrono::steady_clock::now() < until);
-  return std::nullopt;
-}
-
-void Child::terminate(std::chrono::milliseconds grace) {
-  if (status_ || pid_ <= 0) return;
-  ::kill(pid_, SIGTERM);
-  if (!wait(grace)) {
-    ::kill(pid_, SIGKILL);
-    wait(std::chrono::seconds(2));
-  }
-}
-
 void destroy_namespace(const std::string& ns) {
   // Only processes inside our own namespace: everything there was started by a test.
   for (int sig : {SIGTERM, SIGKILL}) {

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "../system/stack.hpp"
+
 namespace tp::netns_test {
 
 /// A step of building the two-host network failed (the message has the command and its output).
@@ -24,26 +26,8 @@ struct SetupError : std::runtime_error {
 /// `output` if given. -1 if it could not be started.
 int run_command(const std::vector<std::string>& argv, std::string* output = nullptr);
 
-/// A child process with its output in a log file. It gets SIGTERM if the test process dies
-/// (PR_SET_PDEATHSIG), so a killed test leaves nothing running; the destructor stops it.
-class Child {
- public:
-  Child(const std::vector<std::string>& argv, const std::string& log,
-        const std::map<std::string, std::string>& env = {});
-  ~Child();
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  /// Waits for exit up to `timeout`; the exit code (128 + signal), or nullopt if still running.
-  std::optional<int> wait(std::chrono::milliseconds timeout);
-  /// SIGTERM, then SIGKILL after `grace`.
-  void terminate(std::chrono::milliseconds grace = std::chrono::seconds(8));
-  const std::string& log() const { return log_; }
-
- private:
-  std::string log_;
-  pid_t pid_ = -1;
-  std::optional<int> status_;
-};
+/// A child process (the system tests' one, tests/system/stack.hpp).
+using Child = tp::systest::Process;
 
 enum class Host { Vehicle, Surface };
 

@@ -104,11 +104,14 @@ class AcrossHosts : public ::testing::Test {
   /// The vehicle host's set with the plant, via the deploy scripts, plus the truth recorder.
   void start_vehicle() {
     vehicle_ = std::make_unique<Child>(
+        "vehicle",
         net_->on(Host::Vehicle,
                  {source_dir() + "/deploy/hosts/run.sh", "vehicle", "--with-plant", "--rtf",
                   std::to_string(kRtf), "--start-from", mission(), "--logs", dir_ + "/vehicle"}),
         dir_ + "/vehicle-launch.log");
+    vehicle_->set_stop_grace(std::chrono::seconds(8));  // run.sh stops its services first
     truth_ = std::make_unique<Child>(
+        "truth",
         net_->on(Host::Vehicle, {TP_NETNS_TRUTH, "--domain", "0", "--profile",
                                  source_dir() + "/deploy/dds/vehicle.xml", "--vehicle-id", "tp1",
                                  "--out", dir_ + "/truth.txt", "--health", dir_ + "/health.txt"}),
@@ -149,8 +152,10 @@ class AcrossHosts : public ::testing::Test {
                                  const std::string& clock = "bus") {
     std::vector<std::string> cmd{source_dir() + "/deploy/hosts/tp-station.sh"};
     cmd.insert(cmd.end(), args.begin(), args.end());
-    return std::make_unique<Child>(net_->on(Host::Surface, cmd), dir_ + "/" + log,
-                                   std::map<std::string, std::string>{{"TP_CLOCK", clock}});
+    auto c = std::make_unique<Child>(log, net_->on(Host::Surface, cmd), dir_ + "/" + log,
+                                     std::map<std::string, std::string>{{"TP_CLOCK", clock}});
+    c->set_stop_grace(std::chrono::seconds(8));
+    return c;
   }
 
   std::string logs() const {

@@ -37,9 +37,10 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
   app.add_option("--participant-profile", bus_opt.participant_profile,
                  "participant profile name in the XML file");
   app.add_option("--vehicle-id", bus_opt.vehicle_id, "vehicle id (the topic instance key)");
-  app.add_option("--dds-statistics", bus_opt.statistics,
-                 "Fast DDS statistics topics to publish for monitoring tools, ';'-separated "
-                 "(e.g. PUBLICATION_THROUGHPUT_TOPIC;HISTORY_LATENCY_TOPIC; see common/bus/bus.hpp)");
+  app.add_option(
+      "--dds-statistics", bus_opt.statistics,
+      "Fast DDS statistics topics to publish for monitoring tools, ';'-separated "
+      "(e.g. PUBLICATION_THROUGHPUT_TOPIC;HISTORY_LATENCY_TOPIC; see common/bus/bus.hpp)");
   app.add_option("--config", config_files,
                  "parameter file (YAML); repeat to layer files, later wins")
       ->check(CLI::ExistingFile)

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "recorder/export.hpp"
+#include "recorder/tool_main.hpp"
 #include "recorder/topic_table.hpp"
 
 int main(int argc, char** argv) {
@@ -22,7 +23,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  try {
+  return tp::recorder::run_tool("tp-export", [&] {
     tp::recorder::BagReader bag(bag_path);
     const auto files = tp::recorder::export_csv(bag, out, tp::recorder::split_list(topics));
     std::int64_t rows = 0;
@@ -33,11 +34,5 @@ int main(int argc, char** argv) {
     std::cerr << "tp-export: wrote " << files.size() << " files (" << rows << " rows) into " << out
               << "\n";
     return 0;
-  } catch (const tp::recorder::BagError& e) {
-    std::cerr << "tp-export: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "tp-export: error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "recorder/run_data.hpp"
+#include "recorder/tool_main.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"plots a recorded trackpilot run like the paper's figures", "tp-plot-run"};
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  try {
+  return tp::recorder::run_tool("tp-plot-run", [&] {
     tp::recorder::BagReader bag(bag_path);
     const auto run = tp::recorder::load_run(bag, mission);
     const auto files = tp::recorder::write_run_plots(run, out);
@@ -34,11 +35,5 @@ int main(int argc, char** argv) {
     for (const auto& f : files) std::cerr << " " << f;
     std::cerr << " into " << out << "\n";
     return 0;
-  } catch (const tp::recorder::BagError& e) {
-    std::cerr << "tp-plot-run: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "tp-plot-run: error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -12,6 +12,7 @@
 
 #include "bus/bus.hpp"
 #include "recorder/replay.hpp"
+#include "recorder/tool_main.hpp"
 #include "recorder/topic_table.hpp"
 
 namespace {
@@ -73,7 +74,7 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  try {
+  return tp::recorder::run_tool("tp-replay", [&] {
     tp::bus::Bus bus(bus_opt);
     tp::recorder::Replayer replayer(bus, *bag, opt, std::cerr);
     std::cerr << "tp-replay: replaying " << bag_path << " (" << bag->message_count()
@@ -86,11 +87,5 @@ int main(int argc, char** argv) {
               << (r.failed ? ", " + std::to_string(r.failed) + " failed" : "")
               << (r.stopped ? " (stopped)" : "") << std::endl;
     return r.failed ? 1 : 0;
-  } catch (const tp::recorder::BagError& e) {
-    std::cerr << "tp-replay: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "tp-replay: error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -39,27 +39,17 @@ TrackCommand rejected(std::string reason) {
 }
 
 std::string check_inputs(const PathTrackingInputs& in, const std::string& who) {
-  const struct {
-    const char* name;
-    double value;
-    double bound;
-  } fields[] = {{"v_d_m_s", in.v_d_m_s, kMaxSpeedMS},
-                {"psi_d_rad", in.psi_d_rad, kMaxAngleRad},
-                {"psi_rate_d_rad_s", in.psi_rate_d_rad_s, kMaxRateRadS},
-                {"along_track_m", in.along_track_m, kMaxLengthM},
-                {"x_m", in.x_m, kMaxLengthM},
-                {"y_m", in.y_m, kMaxLengthM},
-                {"psi_rad", in.psi_rad, kMaxAngleRad},
-                {"v_m_s", in.v_m_s, kMaxSpeedMS},
-                {"yaw_rate_rad_s", in.yaw_rate_rad_s, kMaxRateRadS}};
-  for (const auto& f : fields) {
-    if (!std::isfinite(f.value)) return who + ": input " + f.name + " is not finite";
-    if (std::abs(f.value) > f.bound) {
-      std::ostringstream s;
-      s << who << ": input " << f.name << " = " << f.value << " is beyond +-" << f.bound;
-      return s.str();
-    }
-  }
+  const std::string bad = tp::params::check_bounded_inputs(
+      who, {{"v_d_m_s", in.v_d_m_s, kMaxSpeedMS},
+            {"psi_d_rad", in.psi_d_rad, kMaxAngleRad},
+            {"psi_rate_d_rad_s", in.psi_rate_d_rad_s, kMaxRateRadS},
+            {"along_track_m", in.along_track_m, kMaxLengthM},
+            {"x_m", in.x_m, kMaxLengthM},
+            {"y_m", in.y_m, kMaxLengthM},
+            {"psi_rad", in.psi_rad, kMaxAngleRad},
+            {"v_m_s", in.v_m_s, kMaxSpeedMS},
+            {"yaw_rate_rad_s", in.yaw_rate_rad_s, kMaxRateRadS}});
+  if (!bad.empty()) return bad;
   if (in.v_d_m_s < 0) return who + ": input v_d_m_s is negative (guidance speeds are >= 0)";
   return "";
 }

@@ -17,25 +17,13 @@ constexpr double kMaxRateRadS = 100.0;
 constexpr double kMaxAngleRad = 1e6;
 
 std::string check_inputs(const ControlInputs& in) {
-  const struct {
-    const char* name;
-    double value;
-    double bound;
-  } fields[] = {{"v_d_m_s", in.v_d_m_s, kMaxSpeedMS},
-                {"psi_d_rad", in.psi_d_rad, kMaxAngleRad},
-                {"psi_rate_d_rad_s", in.psi_rate_d_rad_s, kMaxRateRadS},
-                {"v_m_s", in.v_m_s, kMaxSpeedMS},
-                {"psi_rad", in.psi_rad, kMaxAngleRad},
-                {"yaw_rate_rad_s", in.yaw_rate_rad_s, kMaxRateRadS}};
-  for (const auto& f : fields) {
-    if (!std::isfinite(f.value)) return std::string("control: input ") + f.name + " is not finite";
-    if (std::abs(f.value) > f.bound) {
-      std::ostringstream s;
-      s << "control: input " << f.name << " = " << f.value << " is beyond +-" << f.bound;
-      return s.str();
-    }
-  }
-  return "";
+  return tp::params::check_bounded_inputs("control",
+                                          {{"v_d_m_s", in.v_d_m_s, kMaxSpeedMS},
+                                           {"psi_d_rad", in.psi_d_rad, kMaxAngleRad},
+                                           {"psi_rate_d_rad_s", in.psi_rate_d_rad_s, kMaxRateRadS},
+                                           {"v_m_s", in.v_m_s, kMaxSpeedMS},
+                                           {"psi_rad", in.psi_rad, kMaxAngleRad},
+                                           {"yaw_rate_rad_s", in.yaw_rate_rad_s, kMaxRateRadS}});
 }
 
 ControlOutput invalid(std::string reason) {

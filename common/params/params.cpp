@@ -223,4 +223,16 @@ void load_config_files(Registry& r, const std::vector<std::string>& files,
   for (const auto& f : files) r.load_yaml_file(f, skip);
 }
 
+std::string check_bounded_inputs(const std::string& who, std::initializer_list<BoundedInput> in) {
+  for (const auto& f : in) {
+    if (!std::isfinite(f.value)) return who + ": input " + f.name + " is not finite";
+    if (std::abs(f.value) > f.bound) {
+      std::ostringstream s;
+      s << who << ": input " << f.name << " = " << f.value << " is beyond +-" << f.bound;
+      return s.str();
+    }
+  }
+  return "";
+}
+
 }  // namespace tp::params

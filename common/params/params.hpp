@@ -7,6 +7,7 @@
 #pragma once
 
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -77,5 +78,16 @@ inline void require(bool ok, const std::string& why) {
     throw ParamError(why);
   }
 }
+
+/// One run-time input checked by check_bounded_inputs().
+struct BoundedInput {
+  const char* name;
+  double value;
+  double bound;  ///< |value| must not exceed it
+};
+
+/// Empty when every input is finite and within +-bound; else the reason for the first that is
+/// not: "<who>: input <name> is not finite" or "<who>: input <name> = <v> is beyond +-<bound>".
+std::string check_bounded_inputs(const std::string& who, std::initializer_list<BoundedInput> in);
 
 }  // namespace tp::params

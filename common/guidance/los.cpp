@@ -41,7 +41,13 @@ void GuidanceParams::declare(tp::params::Registry& r, const std::string& p) {
       .add(p + "ilos_max_offset_m", &ilos_max_offset_m, "m", 1e-3, 10.0,
            "anti-windup bound on the ILOS offset sigma*y_int")
       .add(p + "tangent_blend_m", &tangent_blend_m, "m", 0.0, 10.0,
-           "length over which the path tangent turns across a way point (tangent_los)");
+           "length over which the path tangent turns across a way point (tangent_los)")
+      .add(p + "corner_model", &corner_model,
+           "tangent_los corners: blend the tangent, or follow a fillet arc with curvature "
+           "feed-forward",
+           {"blend", "fillet"})
+      .add(p + "curvature_preview_s", &curvature_preview_s, "s", 0.0, 10.0,
+           "lead of the curvature feed-forward over the path (corner_model fillet)");
 }
 
 void GuidanceParams::validate() const {
@@ -59,6 +65,10 @@ void GuidanceParams::validate() const {
           "guidance.ilos_max_offset_m must be > 0");
   require(std::isfinite(tangent_blend_m) && tangent_blend_m >= 0,
           "guidance.tangent_blend_m must be >= 0");
+  require(corner_model == "blend" || corner_model == "fillet",
+          "guidance.corner_model: '" + corner_model + "' is not blend or fillet");
+  require(std::isfinite(curvature_preview_s) && curvature_preview_s >= 0,
+          "guidance.curvature_preview_s must be finite and >= 0");
   require(!(law == "paper_los" && ilos_gain > 0),
           "guidance: ilos_gain > 0 has no effect with law paper_los (Eq. 11 has no integral)");
 }
@@ -67,7 +77,8 @@ LosGuidance::LosGuidance(const Mission& mission, const GuidanceParams& params)
     : mission_(mission),
       params_(params),
       path_(checked_waypoints(mission, params)),
-      law_(resolve_law(params.law, mission.law)) {}
+      law_(resolve_law(params.law, mission.law)),
+      fillet_(law_ == Law::TangentLos && params.corner_model == "fillet") {}
 
 void LosGuidance::reset_rate_filter() {
   state_.have_prev = false;
@@ -123,6 +134,8 @@ GuidanceOutput LosGuidance::compute(double x_m, double y_m, double yaw_rad, doub
 
   double psi_rad = 0;
   double offset_m = 0;
+  double e_m = p.cross_track_m;  // the cross-track error the law steers on
+  double correction_rad = 0;     // "fillet": psi_d minus the path tangent
   if (law_ == Law::PaperLos) {
     const double dx = status.los.x_m - x_m;
     const double dy = status.los.y_m - y_m;
@@ -133,8 +146,16 @@ GuidanceOutput LosGuidance::compute(double x_m, double y_m, double yaw_rad, doub
     }
   } else {
     offset_m = params_.ilos_gain * st.y_int;
-    psi_rad = wrap_angle_rad(path_.tangent_heading_rad(s_m, params_.tangent_blend_m) -
-                             std::atan((p.cross_track_m + offset_m) / delta_m));
+    double chi_rad = 0;
+    if (fillet_) {
+      const FilletProjection f = path_.project_filleted(p, s_m, x_m, y_m, params_.tangent_blend_m);
+      chi_rad = f.tangent_rad;
+      e_m = f.cross_track_m;
+    } else {
+      chi_rad = path_.tangent_heading_rad(s_m, params_.tangent_blend_m);
+    }
+    correction_rad = -std::atan((e_m + offset_m) / delta_m);
+    psi_rad = wrap_angle_rad(chi_rad + correction_rad);
   }
 
   if (st.complete || at_end) {
@@ -153,23 +174,31 @@ GuidanceOutput LosGuidance::compute(double x_m, double y_m, double yaw_rad, doub
   const double speed_m_s = std::max(p.speed_m_s, params_.min_speed_m_s);
   if (dt_s > 0) {
     if (law_ == Law::TangentLos && params_.ilos_gain > 0) {
-      const double e = p.cross_track_m;
+      const double e = e_m;
       const double denom = (e + offset_m) * (e + offset_m) + delta_m * delta_m;
       const double y_max = params_.ilos_max_offset_m / params_.ilos_gain;
       st.y_int = std::clamp(st.y_int + dt_s * speed_m_s * delta_m * e / denom, -y_max, y_max);
     }
-    double raw_rad_s = 0;
+    // "fillet" differentiates only the LOS correction; the path's own turning is fed forward.
+    const double differentiated_rad = fillet_ ? correction_rad : psi_rad;
     if (st.have_prev) {
-      raw_rad_s = std::clamp(wrap_angle_rad(psi_rad - st.prev_psi_rad) / dt_s,
-                             -params_.max_heading_rate_rad_s, params_.max_heading_rate_rad_s);
+      const double raw_rad_s =
+          std::clamp(wrap_angle_rad(differentiated_rad - st.prev_psi_rad) / dt_s,
+                     -params_.max_heading_rate_rad_s, params_.max_heading_rate_rad_s);
       const double tau = params_.heading_rate_filter_tau_s;
       const double alpha = tau > 0 ? dt_s / (tau + dt_s) : 1.0;
       st.rate_rad_s += alpha * (raw_rad_s - st.rate_rad_s);
     }
-    st.prev_psi_rad = psi_rad;
+    st.prev_psi_rad = differentiated_rad;
     st.have_prev = true;
   }
-  out.reference = {speed_m_s, psi_rad, st.rate_rad_s};
+  double rate_rad_s = st.rate_rad_s;
+  if (fillet_) {
+    rate_rad_s +=
+        speed_m_s * path_.fillet_curvature_1_m(s_m + speed_m_s * params_.curvature_preview_s,
+                                               params_.tangent_blend_m);
+  }
+  out.reference = {speed_m_s, psi_rad, rate_rad_s};
   status.heading_error_rad = wrap_angle_rad(psi_rad - yaw_rad);
   return out;
 }

@@ -17,6 +17,17 @@
 // chi_t the path tangent at the nearest point (rounded across each way point so psi_d does not
 // jump), e the cross-track error (left of the path positive), U the desired speed. Both laws are
 // kept; the mission (or a parameter override) picks one.
+//
+// Corners of the tangent law (corner_model). By default ("fillet") the path the law follows is
+// the polyline with a circular arc tangent to both segments at each way point (Path::
+// project_filleted): chi_t and e are the filleted path's, and the heading-rate reference is the
+// path's own turning, U kappa, fed forward from the arc's known curvature, plus the filtered
+// rate of the LOS correction alone. The paper's differentiated, low-passed psi_d lags a curve by
+// the filter's time constant; the feed-forward does not. "blend" keeps the earlier form: the
+// tangent turns linearly across the way point, e is the segment's and the rate is the filtered
+// difference quotient of psi_d (what the los_kinematic baseline uses, as a plain Fossen LOS).
+// Measured in sim/bench (tp-tune, 5 manoeuvres x 4 scenarios): at the same gains the fillet
+// lowers the objective from 0.379 to 0.313 m.
 #pragma once
 
 #include <cstddef>
@@ -44,6 +55,17 @@ struct GuidanceParams {
   double ilos_max_offset_m = 0.3;
   /// Length over which the tangent turns across an interior way point [m] (tangent law).
   double tangent_blend_m = 0.3;
+  /// How the tangent law takes a corner (tangent law only):
+  ///  "blend":  the tangent turns linearly with s across the way point, the cross-track error is
+  ///            the segment's and the heading rate the filtered difference quotient of psi_d;
+  ///  "fillet": the path is the polyline with a circular arc at each corner (Path::
+  ///            project_filleted); chi_t and the cross-track error are the filleted path's, and the
+  ///            heading rate is U kappa(s + U t_p), the arc's curvature previewed t_p ahead, plus
+  ///            the filtered rate of the LOS correction term only.
+  std::string corner_model = "fillet";
+  /// t_p of the curvature feed-forward [s] ("fillet"): the yaw-rate reference leads the path by
+  /// this much, for the lag of the heading loop.
+  double curvature_preview_s = 0.0;
 
   void declare(tp::params::Registry& r, const std::string& prefix = "guidance.");
   /// Throws tp::params::ParamError naming the contradiction.
@@ -103,7 +125,7 @@ class LosGuidance {
   struct State {
     std::size_t segment = 0;
     bool have_prev = false;
-    double prev_psi_rad = 0;
+    double prev_psi_rad = 0;  // psi_d, or with "fillet" the LOS correction term
     double rate_rad_s = 0;
     double y_int = 0;
     bool complete = false;
@@ -115,6 +137,7 @@ class LosGuidance {
   GuidanceParams params_;
   Path path_;
   Law law_;
+  bool fillet_;
   State state_;
 };
 

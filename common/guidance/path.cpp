@@ -95,14 +95,18 @@ Point2 Path::point_at(double s_m) const {
   return {a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m)};
 }
 
+std::size_t Path::nearer_corner(double s_m) const {
+  const std::size_t n = segment_at(s_m);
+  // Way point n (between segments n-1 and n) or n+1 (between n and n+1).
+  return s_m - cum_[n] < cum_[n + 1] - s_m ? n : n + 1;
+}
+
 double Path::tangent_heading_rad(double s_m, double blend_m) const {
   if (!std::isfinite(blend_m) || blend_m < 0) {
     throw std::invalid_argument("path: blend_m must be finite and >= 0");
   }
   const std::size_t n = segment_at(s_m);
-  // The corner nearer to s: way point n (between segments n-1 and n) or n+1 (n and n+1).
-  const bool near_start = s_m - cum_[n] < cum_[n + 1] - s_m;
-  const std::size_t i = near_start ? n : n + 1;
+  const std::size_t i = nearer_corner(s_m);
   if (i == 0 || i + 1 >= wp_.size()) {
     return heading_[n];  // end points have no corner
   }
@@ -113,6 +117,76 @@ double Path::tangent_heading_rad(double s_m, double blend_m) const {
   }
   const double turn = wrap_angle_rad(heading_[i] - heading_[i - 1]);
   return wrap_angle_rad(heading_[i - 1] + turn * (ds + h) / (2 * h));
+}
+
+Path::Corner Path::corner(std::size_t i, double blend_m) const {
+  Corner c;
+  if (i == 0 || i + 1 >= wp_.size()) {
+    return c;
+  }
+  const double turn = wrap_angle_rad(heading_[i] - heading_[i - 1]);
+  c.h_m = std::min({blend_m / 2, len_[i - 1] / 2, len_[i] / 2});
+  // Below 1e-9 rad the radius is beyond any path's size; a reversal (|turn| = pi) has no
+  // tangent arc.
+  if (!(c.h_m > 0) || std::abs(turn) < 1e-9 || std::abs(turn) > kPi - 1e-6) {
+    return c;
+  }
+  c.rounded = true;
+  c.sign = turn > 0 ? 1.0 : -1.0;
+  c.rho_m = c.h_m / std::tan(std::abs(turn) / 2);
+  const double h0 = heading_[i - 1];
+  const double tx = wp_[i].x_m - c.h_m * std::cos(h0);  // first tangent point
+  const double ty = wp_[i].y_m - c.h_m * std::sin(h0);
+  c.centre = {tx - c.sign * c.rho_m * std::sin(h0), ty + c.sign * c.rho_m * std::cos(h0)};
+  return c;
+}
+
+FilletProjection Path::project_filleted(const SegmentProjection& p, double s_m, double x_m,
+                                        double y_m, double blend_m) const {
+  require_finite(x_m, y_m, "point");
+  if (!std::isfinite(blend_m) || blend_m < 0) {
+    throw std::invalid_argument("path: blend_m must be finite and >= 0");
+  }
+  FilletProjection out;
+  out.cross_track_m = p.cross_track_m;
+  out.tangent_rad = heading_.at(p.segment);
+  const std::size_t i = nearer_corner(s_m);
+  const Corner c = corner(i, blend_m);
+  if (!c.rounded) {
+    return out;
+  }
+  // Between the tangent points: past the first along the incoming segment and short of the
+  // second along the outgoing one.
+  const double h0 = heading_[i - 1];
+  const double h1 = heading_[i];
+  const double along_in = (x_m - wp_[i].x_m) * std::cos(h0) + (y_m - wp_[i].y_m) * std::sin(h0);
+  const double along_out = (x_m - wp_[i].x_m) * std::cos(h1) + (y_m - wp_[i].y_m) * std::sin(h1);
+  if (along_in < -c.h_m || along_out > c.h_m) {
+    return out;
+  }
+  const double rx = x_m - c.centre.x_m;
+  const double ry = y_m - c.centre.y_m;
+  const double d = std::hypot(rx, ry);
+  if (!(d > 1e-9)) {
+    return out;  // on the centre: every direction is as near; keep the segment's
+  }
+  out.on_arc = true;
+  out.cross_track_m = c.sign * (c.rho_m - d);
+  out.tangent_rad = wrap_angle_rad(std::atan2(ry, rx) + c.sign * kPi / 2);
+  out.curvature_1_m = c.sign / c.rho_m;
+  return out;
+}
+
+double Path::fillet_curvature_1_m(double s_m, double blend_m) const {
+  if (!std::isfinite(s_m) || !std::isfinite(blend_m) || blend_m < 0) {
+    throw std::invalid_argument("path: s_m and blend_m must be finite, blend_m >= 0");
+  }
+  const std::size_t i = nearer_corner(s_m);
+  const Corner c = corner(i, blend_m);
+  if (!c.rounded || std::abs(s_m - cum_[i]) >= c.h_m) {
+    return 0.0;
+  }
+  return c.sign / c.rho_m;
 }
 
 PolylineDistance Path::distance_to_path(double x_m, double y_m) const {

@@ -35,6 +35,14 @@ struct SegmentProjection {
   double cross_track_m = 0;  ///< signed distance from the line, positive left of the direction
 };
 
+/// Where a point is relative to the filleted path (Path::project_filleted).
+struct FilletProjection {
+  double cross_track_m = 0;  ///< signed distance from the filleted path, positive left
+  double tangent_rad = 0;    ///< path direction at the nearest point, (-pi, pi]
+  double curvature_1_m = 0;  ///< signed curvature there [1/m], positive turning left
+  bool on_arc = false;       ///< the nearest point lies on a corner's arc
+};
+
 /// The nearest point of the whole polyline.
 struct PolylineDistance {
   double distance_m = 0;  ///< >= 0
@@ -84,6 +92,22 @@ class Path {
   /// blend_m = 0 gives the segments' own headings with a step at each way point.
   double tangent_heading_rad(double s_m, double blend_m) const;
 
+  /// The path with each interior way point's corner replaced by a circular arc (a fillet)
+  /// tangent to both segments at h = min(blend_m/2, half of either segment) from the way point:
+  /// radius rho = h / tan(|turn|/2), curvature 1/rho from the first tangent point to the second
+  /// and 0 elsewhere, so the path's direction is continuous and its curvature known in closed form
+  /// (the yaw-rate feed-forward is then speed x curvature instead of a differentiated heading).
+  /// The arc lies rho (1/cos(turn/2) - 1) inside the way point at most. On a finely sampled arc
+  /// (h = half a segment) the fillets join into the arc itself.
+  /// `p` is the projection on the active segment and s_m its along-track distance; the corner
+  /// used is the one nearer to s_m, and the arc when the point lies between its tangent points.
+  FilletProjection project_filleted(const SegmentProjection& p, double s_m, double x_m, double y_m,
+                                    double blend_m) const;
+
+  /// Signed curvature [1/m] of the filleted path at along-track distance s_m of the polyline
+  /// (1/rho within h of a way point, 0 elsewhere and beyond the ends).
+  double fillet_curvature_1_m(double s_m, double blend_m) const;
+
   /// The distance from (x_m, y_m) to the nearest point of the whole polyline (not extended).
   PolylineDistance distance_to_path(double x_m, double y_m) const;
 
@@ -95,6 +119,18 @@ class Path {
   std::vector<double> len_;      // per segment
   std::vector<double> cum_;      // per way point
   std::vector<double> heading_;  // per segment
+
+  struct Corner {
+    bool rounded = false;  // a fillet exists (interior way point, turn and h > 0)
+    double h_m = 0;        // distance of the tangent points from the way point
+    double rho_m = 0;      // fillet radius
+    double sign = 0;       // +1 left turn, -1 right turn
+    Point2 centre;
+  };
+  // The corner of way point i for blend_m; i must be interior for a fillet.
+  Corner corner(std::size_t i, double blend_m) const;
+  // The way point whose corner is nearer to along-track s_m (may be an end point).
+  std::size_t nearer_corner(double s_m) const;
 };
 
 /// Wraps an angle to (-pi, pi] [rad].

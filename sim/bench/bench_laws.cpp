@@ -146,6 +146,30 @@ std::unique_ptr<TrackLaw> make_law(LawKind kind, const tp::sil::StackConfig& cfg
   throw tp::params::ParamError("unknown law kind");
 }
 
+std::vector<std::string> law_stack_sets(LawKind kind) {
+  switch (kind) {
+    case LawKind::Trackpilot:
+      return {"guidance.law=tangent_los"};
+    case LawKind::LosKinematic:
+      return {"guidance.law=tangent_los", "guidance.corner_model=blend"};
+    case LawKind::PurePursuit:
+    case LawKind::Stanley:
+      return {};
+  }
+  return {};
+}
+
+Contender tuned_contender(const TunedSet& tuned, const std::string& file) {
+  Contender c;
+  c.kind = parse_law_kind(tuned.law);
+  c.name = tuned.law + "_tuned";
+  c.los_k = tuned.los_k;
+  c.doc = tuned.law + " with the parameters tp-tune found (" + file + ")";
+  c.sets = law_stack_sets(c.kind);
+  for (const auto& s : tuned.sets) (is_baseline_key(s) ? c.baseline_sets : c.sets).push_back(s);
+  return c;
+}
+
 std::vector<Contender> default_contenders() {
   const std::string paper_curve = "control.slip_curve_file=slip_curve_paper.yaml";
   std::vector<Contender> c;
@@ -158,12 +182,15 @@ std::vector<Contender> default_contenders() {
                  p.los_k,
                  p.doc + "; Eq. 11 LOS, linear slip curve of Fig. 11"});
   }
+  auto own = law_stack_sets(LawKind::Trackpilot);
+  own.insert(own.begin(), "control.preset=trackpilot");
   c.push_back({"trackpilot",
                LawKind::Trackpilot,
-               {"control.preset=trackpilot", "guidance.law=tangent_los"},
+               own,
                {},
                0.0,
-               "trackpilot default: preset trackpilot, tangent LOS, plant slip curve"});
+               "trackpilot default: preset trackpilot, tangent LOS with fillet corners, plant slip "
+               "curve"});
   c.push_back({"rpp",
                LawKind::PurePursuit,
                {},
@@ -178,7 +205,7 @@ std::vector<Contender> default_contenders() {
                "Stanley (heading + atan(k e / v)) + kinematic drive, no slip model"});
   c.push_back({"los_kinematic",
                LawKind::LosKinematic,
-               {"guidance.law=tangent_los"},
+               law_stack_sets(LawKind::LosKinematic),
                {},
                0.0,
                "tangent LOS + kinematic track-speed law, no slip or force model"});

@@ -13,6 +13,7 @@
 #include "baselines/track_command.hpp"
 #include "guidance/mission.hpp"
 #include "params/params.hpp"
+#include "sim/bench/bench_setup.hpp"
 #include "sim/sil/sil_runner.hpp"
 
 namespace tp::bench {
@@ -71,6 +72,17 @@ struct Contender {
   double los_k = 0.0;                      ///< > 0: replaces the mission's LOS constant K
   std::string doc;                         ///< one line for the report
 };
+
+/// The stack overrides every contender of `kind` starts from: trackpilot flies the tangent LOS
+/// (with its default fillet corners); los_kinematic the same law with the plain "blend" corners
+/// and the differentiated psi_d rate, i.e. Fossen's tangent LOS as a user would take it, so the
+/// fillet and curvature feed-forward of trackpilot's guidance are not credited to the baseline.
+/// The other baselines do not use guidance's law.
+std::vector<std::string> law_stack_sets(LawKind kind);
+
+/// The "<law>_tuned" contender of a tp-tune best.sets (`file` names it in the report).
+/// Throws tp::params::ParamError for an unknown law.
+Contender tuned_contender(const TunedSet& tuned, const std::string& file);
 
 /// paper_sim, paper_exp (Tables 2 and 3 with Eq. 11 and the paper's linear slip curve, each
 /// with its table's LOS constant), trackpilot (default preset, tangent LOS, plant curve), rpp,

@@ -132,21 +132,12 @@ int run(int argc, char** argv) {
     }
     mset = load_missions(missions);
     for (const auto& file : tuned_files) {
-      const auto tuned = read_tuned_set(file);
-      Contender c;
-      c.kind = parse_law_kind(tuned.law);
-      c.name = tuned.law + "_tuned";
-      c.los_k = tuned.los_k;
-      c.doc = tuned.law + " with the parameters tp-tune found (" + file + ")";
-      if (c.kind == LawKind::Trackpilot || c.kind == LawKind::LosKinematic) {
-        c.sets.push_back("guidance.law=tangent_los");
-      }
-      for (const auto& s : tuned.sets) (is_baseline_key(s) ? c.baseline_sets : c.sets).push_back(s);
+      const Contender c = tuned_contender(read_tuned_set(file), file);
       // Fail early on a bad file.
       tp::sil::StackConfig::load(configs, c.sets);
       baselines.with(c.baseline_sets);
       const auto after = std::find_if(contenders.begin(), contenders.end(),
-                                      [&](const auto& k) { return k.name == tuned.law; });
+                                      [&](const auto& k) { return k.name == to_string(c.kind); });
       contenders.insert(after == contenders.end() ? after : after + 1, c);
     }
   } catch (const std::exception& e) {

@@ -118,6 +118,7 @@ int run(int argc, char** argv) {
     std::vector<std::vector<std::string>> variant_sets{{}};
     if (!robust.empty()) {
       variant_sets.clear();
+      scenario_names.clear();
       for (const auto& v : standard_variants(nominal)) {
         if (v.name == "nominal" ||
             std::find(robust.begin(), robust.end(), v.name) != robust.end()) {

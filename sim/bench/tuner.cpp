@@ -65,6 +65,18 @@ const std::vector<Known>& known() {
        5,
        0.1,
        [](const auto& c, const auto&) { return c.guidance.guidance.ilos_gain; }},
+      {"guidance.tangent_blend_m",
+       {L::Trackpilot, L::LosKinematic},
+       0.01,
+       3,
+       0,
+       [](const auto& c, const auto&) { return c.guidance.guidance.tangent_blend_m; }},
+      {"guidance.curvature_preview_s",
+       {L::Trackpilot, L::LosKinematic},
+       0,
+       3,
+       0.1,
+       [](const auto& c, const auto&) { return c.guidance.guidance.curvature_preview_s; }},
       {"los_kinematic.k_heading_1_s",
        {L::LosKinematic},
        0.01,
@@ -225,16 +237,15 @@ std::vector<Evaluation> Tuner::evaluate(const std::vector<std::vector<double>>& 
         // Custom gains: start from the configured ones, the tuned ones override.
         const auto nominal = tp::sil::StackConfig::load(configs_, k.stack_sets);
         const auto& g = nominal.control.controller;
-        k.contender.sets = {"control.preset=custom",
-                            "guidance.law=tangent_los",
-                            assign("control.k_v_p", g.gains.k_v_p),
-                            assign("control.k_v_i", g.gains.k_v_i),
-                            assign("control.k_psi_d", g.gains.k_psi_d),
-                            assign("control.k_psi_p", g.gains.k_psi_p),
-                            assign("control.k_psi", g.gains.k_psi),
-                            assign("control.model_inertia_kg_m2", g.model_inertia_kg_m2)};
-      } else if (law_ == LawKind::LosKinematic) {
-        k.contender.sets = {"guidance.law=tangent_los"};
+        k.contender.sets = law_stack_sets(law_);
+        k.contender.sets.insert(
+            k.contender.sets.end(),
+            {"control.preset=custom", assign("control.k_v_p", g.gains.k_v_p),
+             assign("control.k_v_i", g.gains.k_v_i), assign("control.k_psi_d", g.gains.k_psi_d),
+             assign("control.k_psi_p", g.gains.k_psi_p), assign("control.k_psi", g.gains.k_psi),
+             assign("control.model_inertia_kg_m2", g.model_inertia_kg_m2)});
+      } else {
+        k.contender.sets = law_stack_sets(law_);
       }
       for (const auto& s : own) {
         if (!is_baseline_key(s)) k.contender.sets.push_back(s);

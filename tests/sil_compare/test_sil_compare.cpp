@@ -2,21 +2,26 @@
 // well under the paper's 0.1 m, and its RMS error at least 2x lower than the paper's controller and
 // than every baseline, all in the same in-process plant (sim/bench).
 //
-// Measured (nominal plant, sensor seed 7 of deploy/config/sim.yaml; tp-compare, see the report of
-// the baselines helper), RMS / max cross-track error [m]:
+// Measured (nominal plant, sensor seed 7 of deploy/config/sim.yaml; tp-compare), RMS / max
+// cross-track error [m], with trackpilot's fillet corners and curvature feed-forward (guidance.
+// corner_model, the default since session 3):
 //   paper_sim 0.312 / 0.404, paper_exp 0.261 / 0.330,
-//   trackpilot (default preset, K = 1)      0.0214 / 0.029
+//   trackpilot (default preset, K = 1)      0.0167 / 0.025
 //   rpp 0.0083, stanley 0.0048, los_kinematic 0.0213 (library defaults)
-//   trackpilot_tuned (sim/bench/tuned)      0.0028 / 0.007
+//   trackpilot_tuned (sim/bench/tuned)      0.0023 / 0.008
 //   rpp_tuned 0.0026, stanley_tuned 0.0037, los_kinematic_tuned 0.0041
-// The first half of the aim holds with a wide margin. The second does NOT hold against the
-// baselines: the cross-track error on this plant is set by the guidance geometry (look-ahead K*L
-// and the heading loop's gain), not by the slip model — the kinematic LOS law with the same
-// guidance matches trackpilot's default to 1 %, and a short-look-ahead pure pursuit or a Stanley
-// law track closer. What the slip model does buy is speed: trackpilot keeps the desired speed
-// ~10x better than the kinematic laws (which run at the soil's slip below it), so it completes
-// sooner. The aim against the baselines is kept below as a DISABLED test; the rest asserts the
-// measured standing so that a change of it is noticed (update these numbers and the report).
+// The first half of the aim holds with a wide margin. The second holds for the tuned trackpilot
+// against every baseline as a user takes it (library defaults: 3.6x, 2.1x, 9.3x lower), but NOT
+// against the baselines that tp-tune tuned on the same objective (1.14x, 1.59x, 1.80x). At this
+// scale (a few mm on a 0.1 m aim) every tuned law is near a floor that no controller sets alone:
+//  - the mission is a polygon of 10 deg chords; a vehicle on the circle through the way points is
+//    2.8 mm RMS from it, one on the inscribed circle (the fillets at full blend) 1.7 mm;
+//  - the fused pose has ~3.7 mm RMS lateral error from the 1 cm, 10 Hz fixes. With fixes 20x more
+//    precise the tuned laws reach 1.47 (trackpilot), 2.33 (rpp), 2.91 (stanley), 3.01 mm (LOS).
+// What the slip model buys is speed (below) and robustness to the soil (tp-compare's variants:
+// soil R +50 % 2.6 mm against 5.0 / 7.1 / 9.4 mm for the tuned baselines). The aim against the
+// tuned baselines is kept below as a DISABLED test; the rest asserts the measured standing so that
+// a change of it is noticed (update these numbers and the report).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -52,15 +57,8 @@ const tp::guidance::Mission& circle() {
 std::vector<Contender> contenders() {
   auto all = default_contenders();
   for (const char* law : {"trackpilot", "rpp", "stanley", "los_kinematic"}) {
-    const auto t = read_tuned_set(src(std::string("sim/bench/tuned/") + law + ".sets"));
-    Contender c;
-    c.kind = parse_law_kind(t.law);
-    c.name = t.law + "_tuned";
-    c.los_k = t.los_k;
-    if (c.kind == LawKind::Trackpilot || c.kind == LawKind::LosKinematic) {
-      c.sets.push_back("guidance.law=tangent_los");
-    }
-    for (const auto& s : t.sets) (is_baseline_key(s) ? c.baseline_sets : c.sets).push_back(s);
+    const std::string file = src(std::string("sim/bench/tuned/") + law + ".sets");
+    const Contender c = tuned_contender(read_tuned_set(file), file);
     all.push_back(c);
   }
   return all;
@@ -112,42 +110,49 @@ TEST(Circle, EveryContenderCompletesWithoutFailsafe) {
 }
 
 TEST(Circle, TrackpilotMaxErrorWellUnderThePapers) {
-  // Paper: 0.1 m. Measured 0.029 m (default) and 0.007 m (tuned).
+  // Paper: 0.1 m. Measured 0.025 m (default) and 0.008 m (tuned).
   EXPECT_LT(summary("trackpilot").max_cross_track_m, 0.05);
   EXPECT_LT(summary("trackpilot_tuned").max_cross_track_m, 0.015);
 }
 
 TEST(Circle, TrackpilotRmsAtLeastTwiceLowerThanThePapersController) {
-  // Measured 14.6x (Table 2 gains) and 12.2x (Table 3 gains): Eq. 11 cuts the circle.
+  // Measured 18.7x / 15.6x (default) and 136x / 113x (tuned): Eq. 11 cuts the circle.
   for (const char* paper : {"paper_sim", "paper_exp"}) {
     EXPECT_GT(rms(paper), 2.0 * rms("trackpilot")) << paper;
     EXPECT_GT(rms(paper), 2.0 * rms("trackpilot_tuned")) << paper;
   }
 }
 
-// The aim against the baselines. NOT met (see the numbers at the top): kept, disabled,
-// so that it is visible in every run and can be enabled once trackpilot gets there.
-TEST(Circle, DISABLED_TrackpilotRmsAtLeastTwiceLowerThanEveryBaseline) {
+TEST(Circle, TunedTrackpilotRmsAtLeastTwiceLowerThanEveryBaselineAsShipped) {
+  // Measured 3.62x (rpp), 2.11x (stanley), 9.27x (los_kinematic).
   for (const char* b : {"rpp", "stanley", "los_kinematic"}) {
-    EXPECT_GT(rms(b), 2.0 * rms("trackpilot")) << b;
+    EXPECT_GT(rms(b), 2.0 * rms("trackpilot_tuned")) << b;
+  }
+}
+
+// The aim against the tuned baselines. NOT met (see the numbers at the top): kept, disabled, so
+// that it is visible in every run and can be enabled once trackpilot gets there.
+TEST(Circle, DISABLED_TunedTrackpilotRmsAtLeastTwiceLowerThanEveryTunedBaseline) {
+  for (const char* b : {"rpp", "stanley", "los_kinematic"}) {
     EXPECT_GT(rms(std::string(b) + "_tuned"), 2.0 * rms("trackpilot_tuned")) << b;
   }
 }
 
-// The measured standing of the defaults: bands of +-25 % around the measured RMS ratios.
+// The measured standing of the defaults: bands of about +-25 % around the measured RMS ratios.
 TEST(Circle, MeasuredStandingOfTheDefaults) {
   const double tp = rms("trackpilot");
-  EXPECT_NEAR(rms("los_kinematic") / tp, 1.00, 0.25);  // same guidance, no slip model: a tie
-  EXPECT_NEAR(rms("rpp") / tp, 0.39, 0.10);            // Nav2 defaults, 0.3 m look-ahead
-  EXPECT_NEAR(rms("stanley") / tp, 0.23, 0.06);
+  // The same guidance law with the plain blend corners and no slip model.
+  EXPECT_NEAR(rms("los_kinematic") / tp, 1.27, 0.3);
+  EXPECT_NEAR(rms("rpp") / tp, 0.50, 0.12);  // Nav2 defaults, 0.3 m look-ahead
+  EXPECT_NEAR(rms("stanley") / tp, 0.29, 0.07);
 }
 
 // Each controller tuned by tp-tune with the same objective and scenarios (sim/bench/tuned).
 TEST(Circle, MeasuredStandingTunedAgainstTuned) {
   const double tp = rms("trackpilot_tuned");
-  EXPECT_LT(tp, rms("stanley_tuned"));        // measured 1.32x lower
-  EXPECT_LT(tp, rms("los_kinematic_tuned"));  // measured 1.46x lower
-  EXPECT_NEAR(rms("rpp_tuned") / tp, 0.93, 0.25);
+  EXPECT_GT(rms("stanley_tuned"), 1.2 * tp);        // measured 1.59x lower
+  EXPECT_GT(rms("los_kinematic_tuned"), 1.4 * tp);  // measured 1.80x lower
+  EXPECT_NEAR(rms("rpp_tuned") / tp, 1.14, 0.28);
 }
 
 // What the slip model and the velocity PI do buy: the desired speed is kept, the kinematic laws

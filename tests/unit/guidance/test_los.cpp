@@ -173,6 +173,45 @@ TEST(HeadingRate, DifferenceQuotientThroughFirstOrderLowPass) {
   EXPECT_NEAR(rate, -0.1 * (1 - std::pow(0.9, 10)), 1e-9);
 }
 
+TEST(Fillet, FeedsTheArcCurvatureForwardWithItsPreview) {
+  // The L with blend 1 m: fillet radius 0.5 m from s = 1.5 m to 2.5 m; speed 0.2 m/s there.
+  tg::GuidanceParams p = raw_rate();
+  p.law = "tangent_los";
+  p.corner_model = "fillet";
+  p.tangent_blend_m = 1.0;
+  tg::LosGuidance g(ell(tg::Law::TangentLos), p);
+  // On the straight, short of the arc: no feed-forward; on the path the heading is the path's.
+  auto out = g.update(1.0, 0.0, 0.0, 0.1);
+  EXPECT_DOUBLE_EQ(out.reference.heading_rate_rad_s, 0.0);
+  EXPECT_NEAR(out.reference.heading_rad, 0.0, 1e-12);
+  // On the arc at 45 deg: psi_d is the arc's tangent, the rate U / rho (speed of Eq. 10 there).
+  const double c = std::sqrt(0.5);
+  out = g.update(1.5 + 0.5 * c, 0.5 - 0.5 * c, kPi / 4, 0.1);
+  EXPECT_NEAR(out.reference.heading_rad, kPi / 4, 1e-9);
+  EXPECT_NEAR(out.reference.heading_rate_rad_s, out.reference.speed_m_s / 0.5, 1e-9);
+
+  // With a 1 s preview the feed-forward starts U * 1 s = 0.1 m before the arc (U = 0.1 + ...).
+  p.curvature_preview_s = 1.0;
+  tg::LosGuidance early(ell(tg::Law::TangentLos), p);
+  out = early.update(1.45, 0.0, 0.0, 0.1);
+  EXPECT_NEAR(out.reference.heading_rate_rad_s, out.reference.speed_m_s / 0.5, 1e-9);
+  out = early.update(1.30, 0.0, 0.0, 0.1);
+  EXPECT_DOUBLE_EQ(out.reference.heading_rate_rad_s, 0.0);
+}
+
+TEST(Fillet, SteersOnTheArcsCrossTrackErrorNotTheSegments) {
+  // 0.1 m inside the arc (towards its centre): the law steers right, back out to the arc, even
+  // though the point is left of the first segment by 0.1 + 0.5 (1 - cos 45 deg) m or so.
+  tg::GuidanceParams p = raw_rate();
+  p.law = "tangent_los";
+  p.corner_model = "fillet";
+  p.tangent_blend_m = 1.0;
+  tg::LosGuidance g(ell(tg::Law::TangentLos), p);
+  const double c = std::sqrt(0.5);
+  const auto out = g.update(1.5 + 0.4 * c, 0.5 - 0.4 * c, kPi / 4, 0.1);
+  EXPECT_NEAR(out.reference.heading_rad, kPi / 4 - std::atan(0.1 / 1.0), 1e-9);
+}
+
 TEST(HeadingRate, UnwrapsAcrossPiAndClampsJumps) {
   // Heading pi: from 0.01 rad short of pi to 0.01 rad past it is +0.2 rad/s, not -2 pi / dt.
   tg::LosGuidance g(mission({{10, 0, 0.1}, {0, 0, 0.1}}, tg::Law::TangentLos), raw_rate());
@@ -256,4 +295,8 @@ TEST(GuidanceParams, DeclareAndValidate) {
   p.max_heading_rate_rad_s = 0;
   EXPECT_THROW(p.validate(), tp::params::ParamError);
   EXPECT_THROW(tg::LosGuidance(ell(tg::Law::TangentLos), p), tp::params::ParamError);
+  EXPECT_THROW(r.set("guidance.corner_model", "spline"), tp::params::ParamError);
+  p = tg::GuidanceParams{};
+  p.curvature_preview_s = std::nan("");
+  EXPECT_THROW(p.validate(), tp::params::ParamError);
 }

@@ -125,6 +125,81 @@ TEST(PathGeometry, TangentBlendTakesTheShortWayRoundPi) {
   EXPECT_NEAR(p.tangent_heading_rad(0.875, 0.5), 175 * kPi / 180, 1e-9);
 }
 
+// The L turns left by 90 deg at (2, 0). With blend 1 m, h = 0.5 m: the fillet is tangent at
+// (1.5, 0) and (2, 0.5), radius h / tan(45 deg) = 0.5 m, centre (1.5, 0.5).
+tg::FilletProjection fillet_at(const tg::Path& p, std::size_t seg, double x, double y) {
+  const auto proj = p.project(seg, x, y);
+  return p.project_filleted(proj, p.along_track_m(proj), x, y, 1.0);
+}
+
+TEST(PathFillet, ArcIsTangentToBothSegmentsWithTheRightRadius) {
+  const auto p = ell();
+  const double c = std::sqrt(0.5);
+  // On the arc, half way round: direction 45 deg, curvature 1 / 0.5 m, no cross-track error.
+  auto f = fillet_at(p, 0, 1.5 + 0.5 * c, 0.5 - 0.5 * c);
+  EXPECT_TRUE(f.on_arc);
+  EXPECT_NEAR(f.cross_track_m, 0.0, 1e-12);
+  EXPECT_NEAR(f.tangent_rad, kPi / 4, 1e-12);
+  EXPECT_NEAR(f.curvature_1_m, 2.0, 1e-12);
+  // 0.1 m outside the arc (away from the centre) is right of the path: negative.
+  f = fillet_at(p, 0, 1.5 + 0.6 * c, 0.5 - 0.6 * c);
+  EXPECT_NEAR(f.cross_track_m, -0.1, 1e-12);
+  // At the first tangent point the arc and the segment agree.
+  f = fillet_at(p, 0, 1.5, 0.0);
+  EXPECT_NEAR(f.cross_track_m, 0.0, 1e-12);
+  EXPECT_NEAR(f.tangent_rad, 0.0, 1e-12);
+  // Before it: the segment's own values, not on the arc.
+  f = fillet_at(p, 0, 1.4, 0.05);
+  EXPECT_FALSE(f.on_arc);
+  EXPECT_NEAR(f.cross_track_m, 0.05, 1e-12);
+  EXPECT_DOUBLE_EQ(f.tangent_rad, 0.0);
+  // After the second tangent point: the outgoing segment's.
+  f = fillet_at(p, 1, 1.98, 0.7);
+  EXPECT_FALSE(f.on_arc);
+  EXPECT_NEAR(f.cross_track_m, 0.02, 1e-12);
+  EXPECT_NEAR(f.tangent_rad, kPi / 2, 1e-12);
+  // Curvature by along-track distance: 1/rho within h of the way point (s = 2 m).
+  EXPECT_DOUBLE_EQ(p.fillet_curvature_1_m(1.4, 1.0), 0.0);
+  EXPECT_NEAR(p.fillet_curvature_1_m(1.6, 1.0), 2.0, 1e-12);
+  EXPECT_NEAR(p.fillet_curvature_1_m(2.4, 1.0), 2.0, 1e-12);
+  EXPECT_DOUBLE_EQ(p.fillet_curvature_1_m(2.6, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(p.fillet_curvature_1_m(2.0, 0.0), 0.0);  // no blend, no fillet
+}
+
+TEST(PathFillet, RightTurnsHaveNegativeCurvature) {
+  const tg::Path p({{0, 0, 0.1}, {2, 0, 0.1}, {2, -3, 0.1}});
+  const double c = std::sqrt(0.5);  // centre (1.5, -0.5)
+  const auto proj = p.project(0, 1.5 + 0.6 * c, -0.5 + 0.6 * c);
+  const auto f =
+      p.project_filleted(proj, p.along_track_m(proj), 1.5 + 0.6 * c, -0.5 + 0.6 * c, 1.0);
+  EXPECT_TRUE(f.on_arc);
+  EXPECT_NEAR(f.curvature_1_m, -2.0, 1e-12);
+  EXPECT_NEAR(f.cross_track_m, 0.1, 1e-12);  // outside a right turn is left of the path
+  EXPECT_NEAR(f.tangent_rad, -kPi / 4, 1e-12);
+}
+
+TEST(PathFillet, OnAFinelySampledCircleTheFilletsFormTheInscribedCircle) {
+  // 10 deg chords of a 1 m circle; h = half a chord, so rho = R cos 5 deg and every fillet
+  // shares the circle's centre.
+  std::vector<tg::Waypoint> w;
+  for (int k = 0; k <= 9; ++k) {
+    const double a = -kPi / 2 + k * 10 * kPi / 180;
+    w.push_back({std::cos(a), std::sin(a), 0.1});
+  }
+  const tg::Path p(w);
+  const double rho = std::cos(5 * kPi / 180);
+  for (double a_deg : {-75.0, -62.5, -40.0, -14.0}) {
+    const double a = a_deg * kPi / 180;
+    const double x = rho * std::cos(a), y = rho * std::sin(a);
+    const auto proj = p.project(p.distance_to_path(x, y).segment, x, y);
+    const auto f = p.project_filleted(proj, p.along_track_m(proj), x, y, 10.0);
+    EXPECT_TRUE(f.on_arc) << a_deg;
+    EXPECT_NEAR(f.cross_track_m, 0.0, 1e-9) << a_deg;
+    EXPECT_NEAR(f.curvature_1_m, 1 / rho, 1e-9) << a_deg;
+    EXPECT_NEAR(f.tangent_rad, a + kPi / 2, 1e-9) << a_deg;
+  }
+}
+
 TEST(PathGeometry, RejectsDegenerateInput) {
   EXPECT_THROW(tg::Path({{0, 0, 1}}), tg::MissionError);
   EXPECT_THROW(tg::Path({{0, 0, 1}, {0, 0, 1}}), tg::MissionError);

@@ -132,7 +132,9 @@ def headline(out):
                 if k in rms:
                     ratio = rms[k] / tp
                     verdicts.append(f"{k} {ratio:.2f}x")
-                    lines.append(f"| RMS of {k} / RMS of trackpilot_tuned (aim: >= 2) | {ratio:.2f} "
+                    what = ("the issue's aim, baseline as shipped: >= 2" if not suffix else
+                            "stricter check, baseline tuned by tp-tune too: >= 2")
+                    lines.append(f"| RMS of {k} / RMS of trackpilot_tuned ({what}) | {ratio:.2f} "
                                  f"{'(met)' if ratio >= 2 else '(NOT met)'} |")
     return "\n".join(lines) + "\n"
 
@@ -159,6 +161,13 @@ def main():
         "## Headline",
         "",
         headline(out),
+        "Why the tuned rows are close: at a few millimetres every tuned law sits near a floor that "
+        "no controller sets alone. The circle mission is a polygon of 10 deg chords: a vehicle on the "
+        "circle through its way points is 2.8 mm RMS from it, one on the inscribed circle 1.7 mm. And "
+        "the fused pose has about 3.7 mm RMS lateral error from the 1 cm, 10 Hz fixes. The differences "
+        "that the slip model makes show in the robustness table (soil and hose variants) and in the "
+        "speed error. `tests/sil_compare` has the figures behind this paragraph.",
+        "",
         "## The paper's manoeuvres (Fig. 6-8, 12-17), trackpilot in the in-process simulation",
         "",
         "`tp-sil` with `deploy/config/vehicle.yaml` + `sim.yaml` (plant, sensors with noise, EKF, guidance, "

@@ -60,7 +60,7 @@ step "gain tuning around the committed tuned set (tp-tune, both cores)"
 step "the paper's controller, trackpilot and the baselines side by side (tp-compare)"
 tuned=()
 for l in trackpilot rpp stanley los_kinematic; do tuned+=(--tuned "$top/sim/bench/tuned/$l.sets"); done
-"$bin/tp-compare" "${cfg[@]}" "${tuned[@]}" --threads 2 --out "$out/compare"
+"$bin/tp-compare" "${cfg[@]}" "${tuned[@]}" --seeds 10 --threads 2 --out "$out/compare"
 
 step "vision step vs bare AprilTag detector (bench_vision)"
 "$bin/bench_vision" --frames 30 > "$out/bench_vision.txt"

@@ -100,42 +100,51 @@ def sil_section(out):
 
 
 def compare_figures(out):
-    """Circle figures and the issue's aim, read from comparison.csv."""
+    """Circle figures, read from comparison.csv: nominal RMS and max per controller, and RMS per
+    controller per sensor-seed variant ("seed k", tp-compare --seeds)."""
     p = os.path.join(out, "compare", "comparison.csv")
     if not os.path.exists(p):
         return None
-    rms, mx = {}, {}
+    rms, mx, seeds = {}, {}, {}
     with open(p, encoding="utf-8") as f:
         for r in csv.DictReader(f):
-            if r["variant"] == "nominal" and r["mission"] == "circle_r1_0p1" and r["outcome"] == "completed":
+            if r["mission"] != "circle_r1_0p1" or r["outcome"] != "completed":
+                continue
+            if r["variant"] == "nominal":
                 rms[r["controller"]] = float(r["rms_cross_track_m"])
                 mx[r["controller"]] = float(r["max_cross_track_m"])
-    return rms, mx
+            elif r["variant"].startswith("seed "):
+                seeds.setdefault(r["variant"], {})[r["controller"]] = float(r["rms_cross_track_m"])
+    return rms, mx, seeds
 
 
 def headline(out):
     c = compare_figures(out)
     if not c:
         return "_The comparison did not run._\n"
-    rms, mx = c
+    rms, mx, seeds = c
     lines = ["| figure | value |", "|---|---|"]
     for k in ("paper_exp", "paper_sim", "trackpilot", "trackpilot_tuned"):
         if k in mx:
             lines.append(f"| circle r 1.0 m at 0.1 m/s, max / RMS cross-track, {k} | {mx[k]:.3f} m / {rms[k]:.4f} m |")
     lines.append(f"| the paper's measured max on that circle (scale vehicle) | {PAPER_CIRCLE_MAX_M:.1f} m |")
-    tp = rms.get("trackpilot_tuned")
-    verdicts = []
-    if tp:
-        for b in ("rpp", "stanley", "los_kinematic"):
-            for suffix in ("", "_tuned"):
-                k = b + suffix
-                if k in rms:
-                    ratio = rms[k] / tp
-                    verdicts.append(f"{k} {ratio:.2f}x")
-                    what = ("the issue's aim, baseline as shipped: >= 2" if not suffix else
-                            "stricter check, baseline tuned by tp-tune too: >= 2")
-                    lines.append(f"| RMS of {k} / RMS of trackpilot_tuned ({what}) | {ratio:.2f} "
-                                 f"{'(met)' if ratio >= 2 else '(NOT met)'} |")
+    ours = "trackpilot_tuned"
+    for b in ("paper_exp", "paper_sim", "rpp", "stanley", "los_kinematic"):
+        for suffix in ("", "_tuned"):
+            k = b + suffix
+            if k not in rms or ours not in rms or (b.startswith("paper") and suffix):
+                continue
+            what = ("the issue's aim, baseline as shipped" if not suffix else
+                    "stricter check, baseline tuned by tp-tune too")
+            ratios = [v[k] / v[ours] for v in seeds.values() if k in v and ours in v and v[ours] > 0]
+            if ratios:
+                lo, mean, hi = min(ratios), sum(ratios) / len(ratios), max(ratios)
+                cell = (f"{lo:.2f} / {mean:.2f} / {hi:.2f} over {len(ratios)} seeds "
+                        f"{'(met on every seed)' if lo >= 2 else '(NOT met)'}")
+            else:
+                r = rms[k] / rms[ours]
+                cell = f"{r:.2f} on one seed {'(met)' if r >= 2 else '(NOT met)'}"
+            lines.append(f"| RMS of {k} / RMS of {ours}, min / mean / max ({what}: >= 2) | {cell} |")
     return "\n".join(lines) + "\n"
 
 
@@ -163,8 +172,10 @@ def main():
         headline(out),
         "Why the tuned rows are close: at a few millimetres every tuned law sits near a floor that "
         "no controller sets alone. The circle mission is a polygon of 10 deg chords: a vehicle on the "
-        "circle through its way points is 2.8 mm RMS from it, one on the inscribed circle 1.7 mm. And "
-        "the fused pose has about 3.7 mm RMS lateral error from the 1 cm, 10 Hz fixes. The differences "
+        "circle through its way points is 2.8 mm RMS from it, one on the inscribed circle 1.7 mm, the "
+        "best circle 1.1 mm. And "
+        "the fused pose wanders slowly by about 2 mm with the 1 cm, 10 Hz fixes, so one seed's noise can "
+        "reorder the tuned laws (hence the ratios over 10 sensor seeds). The differences "
         "that the slip model makes show in the robustness table (soil and hose variants) and in the "
         "speed error. `tests/sil_compare` has the figures behind this paragraph.",
         "",

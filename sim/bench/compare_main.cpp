@@ -1,7 +1,8 @@
 // tp-compare: the paper's controller as published, trackpilot's and the baselines, side by side in
 // the same in-process plant, on every paper manoeuvre; then the same under robustness variants
-// (soil off by +-50 %, a swaying hose, sensor noise x3, fix dropouts). Prints the tables and writes
-// them as Markdown and CSV.
+// (soil off by +-50 %, a swaying hose, sensor noise x3, fix dropouts); and, with --seeds N, the
+// headline circle again with sensor seeds 1..N, since on it every tuned law is within a few mm
+// and one seed's noise can reorder them. Prints the tables and writes them as Markdown and CSV.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -80,6 +81,44 @@ std::string headline(const std::vector<Row>& nominal, const std::string& mission
   return o.str() + "\n" + t.markdown();
 }
 
+/// The circle over the seed variants: per contender the mean, min and max RMS and the ratio of
+/// each seed's RMS to `ours` on the same seed (min / mean / max).
+std::string seed_table(const std::vector<Row>& rows, const std::vector<Contender>& contenders,
+                       const std::vector<Variant>& seeds, const std::string& mission,
+                       const std::string& ours) {
+  std::map<std::string, std::map<std::string, double>> rms;  // contender -> variant -> RMS
+  for (const auto& r : rows) {
+    if (r.mission == mission && r.error.empty() && r.completed()) {
+      rms[r.contender][r.variant] = r.summary.rms_cross_track_m;
+    }
+  }
+  if (!rms.count(ours)) return "";
+  Table t({"controller", "seeds", "RMS mean [m]", "RMS min..max [m]",
+           "RMS / " + ours + " min / mean / max"});
+  for (const auto& c : contenders) {
+    double sum = 0, lo = 1e9, hi = 0, rsum = 0, rlo = 1e9, rhi = 0;
+    int n = 0;
+    for (const auto& v : seeds) {
+      const auto it = rms[c.name].find(v.name);
+      const auto mine = rms[ours].find(v.name);
+      if (it == rms[c.name].end() || mine == rms[ours].end()) continue;
+      const double ratio = it->second / std::max(mine->second, 1e-9);
+      sum += it->second;
+      lo = std::min(lo, it->second);
+      hi = std::max(hi, it->second);
+      rsum += ratio;
+      rlo = std::min(rlo, ratio);
+      rhi = std::max(rhi, ratio);
+      ++n;
+    }
+    if (n == 0) continue;
+    t.add(
+        {c.name, std::to_string(n), fixed(sum / n, 4), fixed(lo, 4) + ".." + fixed(hi, 4),
+         c.name == ours ? "" : fixed(rlo, 2) + " / " + fixed(rsum / n, 2) + " / " + fixed(rhi, 2)});
+  }
+  return t.markdown();
+}
+
 }  // namespace
 
 namespace {
@@ -91,6 +130,7 @@ int run(int argc, char** argv) {
   std::vector<std::string> tuned_files;
   int threads = 2;
   bool no_robustness = false;
+  int seeds = 0;
   app.add_option("--config", configs, "parameter files (layered)")
       ->required()
       ->check(CLI::ExistingFile)
@@ -107,6 +147,9 @@ int run(int argc, char** argv) {
   app.add_option("--robustness-missions", robust_ids, "mission ids for the variants (default all)")
       ->allow_extra_args(false);
   app.add_flag("--no-robustness", no_robustness, "nominal runs only");
+  app.add_option("--seeds", seeds,
+                 "also fly circle_r1_0p1 with sensor seeds 1..N (variants \"seed k\")")
+      ->check(CLI::Range(0, 100));
   app.add_option("--tuned", tuned_files, "tp-tune best.sets files: adds <law>_tuned rows")
       ->check(CLI::ExistingFile)
       ->allow_extra_args(false);
@@ -153,7 +196,19 @@ int run(int argc, char** argv) {
   if (no_robustness) variants.resize(1);
   std::vector<std::string> mission_ids;
   for (const auto& m : mset.missions) mission_ids.push_back(m.id);
+  std::vector<Variant> seed_variants;
+  for (int k = 1; k <= seeds; ++k) {
+    seed_variants.push_back({"seed " + std::to_string(k),
+                             {"sensors.seed=" + std::to_string(k)},
+                             "nominal plant, sensor noise seed " + std::to_string(k)});
+  }
   std::vector<Job> jobs;
+  for (const auto& v : seed_variants) {
+    for (const auto& m : mset.missions) {
+      if (m.id != "circle_r1_0p1") continue;
+      for (const auto& c : contenders) jobs.push_back({&v, &m, &c});
+    }
+  }
   for (const auto& v : variants) {
     for (const auto& m : mset.missions) {
       const bool robust_ok = robust_ids.empty() || std::find(robust_ids.begin(), robust_ids.end(),
@@ -219,6 +274,17 @@ int run(int argc, char** argv) {
     headed = true;
     std::cout << "\n" << h;
     md << "\n" << h;
+  }
+  if (!seed_variants.empty()) {
+    for (const char* ours : {"trackpilot_tuned", "trackpilot"}) {
+      const auto t = seed_table(rows, contenders, seed_variants, "circle_r1_0p1", ours);
+      if (t.empty()) continue;
+      const std::string head = "circle_r1_0p1 over sensor seeds 1.." + std::to_string(seeds) +
+                               " (RMS cross-track error; ratios per seed against " + ours + ")";
+      std::cout << "\n== " << head << " ==\n" << t;
+      md << "\n## The headline manoeuvre over sensor seeds\n\n" << head << ".\n\n" << t;
+      break;
+    }
   }
   if (variants.size() > 1) {
     md << "\n## Robustness (max / RMS cross-track error [m])\n\n";

@@ -11,17 +11,21 @@
 //   trackpilot_tuned (sim/bench/tuned)      0.0023 / 0.008
 //   rpp_tuned 0.0026, stanley_tuned 0.0037, los_kinematic_tuned 0.0041
 // The first half of the aim holds with a wide margin. The second holds for the tuned trackpilot
-// against every baseline as a user takes it (library defaults: 3.6x, 2.1x, 9.3x lower), but NOT
-// against the baselines that tp-tune tuned on the same objective (1.14x, 1.59x, 1.80x). At this
-// scale (a few mm on a 0.1 m aim) every tuned law is near a floor that no controller sets alone:
+// against rpp and los_kinematic as a user takes them (library defaults), on every seed; not against
+// Stanley as shipped (1.47x to 2.20x over sensor seeds 1..10, mean 1.71x; 2.10x on this seed), nor
+// against the baselines that tp-tune tuned on the same objective (means over seeds 1..10: rpp
+// 0.96x, stanley 1.25x, los_kinematic 1.39x). At this scale (a few mm on a 0.1 m aim) every tuned
+// law is near a floor that no controller sets alone:
 //  - the mission is a polygon of 10 deg chords; a vehicle on the circle through the way points is
-//    2.8 mm RMS from it, one on the inscribed circle (the fillets at full blend) 1.7 mm;
-//  - the fused pose has ~3.7 mm RMS lateral error from the 1 cm, 10 Hz fixes. With fixes 20x more
-//    precise the tuned laws reach 1.47 (trackpilot), 2.33 (rpp), 2.91 (stanley), 3.01 mm (LOS).
+//    2.8 mm RMS from it, one on the inscribed circle (the fillets at full blend) 1.7 mm, the best
+//    circle 1.1 mm;
+//  - the fused pose wanders slowly (~2 mm) with the 1 cm, 10 Hz fixes: with fixes 20x more precise
+//    trackpilot_tuned's radial spread about its fillet falls from 2.2 to 0.4 mm, and the tuned laws
+//    reach 1.47 (trackpilot), 2.33 (rpp), 2.91 (stanley), 3.01 mm (LOS).
 // What the slip model buys is speed (below) and robustness to the soil (tp-compare's variants:
-// soil R +50 % 2.6 mm against 5.0 / 7.1 / 9.4 mm for the tuned baselines). The aim against the
-// tuned baselines is kept below as a DISABLED test; the rest asserts the measured standing so that
-// a change of it is noticed (update these numbers and the report).
+// soil R +50 % 2.6 mm against 5.0 / 7.1 / 9.4 mm for the tuned baselines). The aim against Stanley
+// and the tuned baselines is kept below as a DISABLED test; the rest asserts the measured standing
+// so that a change of it is noticed (update these numbers and the report).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -123,16 +127,20 @@ TEST(Circle, TrackpilotRmsAtLeastTwiceLowerThanThePapersController) {
   }
 }
 
-TEST(Circle, TunedTrackpilotRmsAtLeastTwiceLowerThanEveryBaselineAsShipped) {
-  // Measured 3.62x (rpp), 2.11x (stanley), 9.27x (los_kinematic).
-  for (const char* b : {"rpp", "stanley", "los_kinematic"}) {
+TEST(Circle, TunedTrackpilotRmsAtLeastTwiceLowerThanRppAndLosKinematicAsShipped) {
+  // Measured 3.62x (rpp) and 9.27x (los_kinematic) on this seed; 2.64x and 6.69x at worst over
+  // sensor seeds 1..10 (tp-compare --seeds 10).
+  for (const char* b : {"rpp", "los_kinematic"}) {
     EXPECT_GT(rms(b), 2.0 * rms("trackpilot_tuned")) << b;
   }
 }
 
-// The aim against the tuned baselines. NOT met (see the numbers at the top): kept, disabled, so
-// that it is visible in every run and can be enabled once trackpilot gets there.
-TEST(Circle, DISABLED_TunedTrackpilotRmsAtLeastTwiceLowerThanEveryTunedBaseline) {
+// The aim against Stanley as shipped and against the tuned baselines. NOT met (see the numbers
+// at the top): kept, disabled, so that it is visible in every run and can be enabled once
+// trackpilot gets there. Stanley passes on this seed (2.10x) but not on most others (1.47x to
+// 2.20x over seeds 1..10, mean 1.71x), so it is not claimed.
+TEST(Circle, DISABLED_TunedTrackpilotRmsAtLeastTwiceLowerThanStanleyAndEveryTunedBaseline) {
+  EXPECT_GT(rms("stanley"), 2.0 * rms("trackpilot_tuned"));
   for (const char* b : {"rpp", "stanley", "los_kinematic"}) {
     EXPECT_GT(rms(std::string(b) + "_tuned"), 2.0 * rms("trackpilot_tuned")) << b;
   }

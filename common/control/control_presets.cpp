@@ -28,14 +28,26 @@ const std::vector<ControlPreset>& all_presets() {
         "(Table 1; Table 3 does not say)";
     v.push_back(exp);
 
+    ControlPreset start;
+    start.name = "trackpilot_start";
+    start.gains = {20.0, 50.0, 10.0, 50.0, 3.0};
+    start.model_inertia_kg_m2 = 19.1;
+    start.los_k = 1.0;
+    start.doc =
+        "trackpilot's analytical starting point for the physical I = 19.1 kg m^2: heading error "
+        "decays at ~0.9 1/s at 0.1 m/s on the linearised slip-curve model (control_presets.hpp); "
+        "where tp-tune started";
+    v.push_back(start);
+
     ControlPreset tp;
     tp.name = "trackpilot";
     tp.gains = ControlGains{};  // the struct defaults are this preset
     tp.model_inertia_kg_m2 = 19.1;
-    tp.los_k = 1.0;
+    tp.los_k = 0.25;
     tp.doc =
-        "trackpilot starting point for the physical I = 19.1 kg m^2: heading error decays "
-        "at ~0.9 1/s at 0.1 m/s on the linearised slip-curve model (control_presets.hpp)";
+        "trackpilot default: the gains tp-tune found from trackpilot_start over the paper's "
+        "manoeuvres and robustness scenarios (sim/bench/tuned/trackpilot.sets, with K = 0.25); "
+        "heading error decays at ~1.8 1/s at 0.1 m/s (control_presets.hpp)";
     v.push_back(tp);
     return v;
   }();

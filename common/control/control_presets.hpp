@@ -6,13 +6,15 @@
 //    heading gains only mean what the authors tuned when they are paired with the I they used.
 //    (Table 3 does not say which I the experiment used; Table 1's is assumed.) A 167 kg,
 //    0.9 m x 0.75 m vehicle really has about 19 kg m^2 (DESIGN.md), which is what the plant uses.
-//  - "trackpilot" uses the physical I = 19.1 kg m^2 with gains chosen for it (below).
+//  - "trackpilot_start" uses the physical I = 19.1 kg m^2 with gains chosen for it by the model
+//    below; "trackpilot" (the default) is what tp-tune made of them
+//    (sim/bench/tuned/trackpilot.sets).
 //
 // The paper's LOS value is the look-ahead constant K of Eq. 11 (distance K*L ahead); it belongs to
 // guidance and is carried here only so a caller can reproduce a paper run with one name.
 //
-// How the "trackpilot" gains were chosen. Linearise the plant about straight running at v_d with
-// the slip curve's slope k_c (2677 N per unit slip, total) and equilibrium slip i0 (0.03): the
+// How the "trackpilot_start" gains were chosen. Linearise the plant about straight running at v_d
+// with the slip curve's slope k_c (2677 N per unit slip, total) and equilibrium slip i0 (0.03): the
 // tracks are stiff speed sources through the soil — the yaw rate follows a change of the sprocket
 // speeds with a lag tau = I v_d / ((1 - i0) k_c b^2), about 10 ms for I = 19.1 at 0.1 m/s — so
 // the quasi-static yaw rate is
@@ -34,7 +36,16 @@
 //    slip itself is already a stiff speed loop; the PI removes d: k_vP = 20, k_vI = 50 remove it
 //    with a 3.5 s time constant at 0.1 m/s (Eq. 14's model: w_n = 7.1 rad/s, zeta = 1.4).
 //    integral_force_limit_n = 300 N (half the paper's 589 N) bounds the integral.
-// These are a starting point; they are to be tuned against the plant in simulation.
+// These were the starting point. tp-tune (sim/bench) tuned them against the plant in simulation,
+// over the paper's 5 manoeuvres x 4 scenarios (nominal, sensor noise x3, a 100 N swaying hose, soil
+// R +50 %), with guidance's fillet corners (objective 0.379 m -> 0.259 m). That result is the
+// "trackpilot" preset: k_vP 4.2, k_vI 3.26, k_psiD 22.5, k_psiP 31.25, k_psi 10.7. In the same
+// model it gives K = 1.89 1/s and G k_psiP = 0.30 1/s, 1 + G k_psiD = 1.22, so lambda = 1.8 1/s at
+// 0.1 m/s, a 0.56 s time constant, most of it from the direct k_psi term. The velocity loop is
+// softer than the starting point (the soil's slip is already a stiff speed loop; a hard PI only
+// amplifies the sensed speed noise). It was tuned with K = 0.25 (K L = 0.22 m); the shipped
+// missions keep the paper's K, with which the preset is still far ahead of trackpilot_start
+// (circle RMS 3.0 mm against 16.7 mm, sensor seed 7).
 #pragma once
 
 #include <string>
@@ -52,7 +63,7 @@ struct ControlPreset {
   std::string doc;                   ///< where the numbers come from
 };
 
-/// Names of all presets, in a fixed order: paper_sim, paper_exp, trackpilot.
+/// Names of all presets, in a fixed order: paper_sim, paper_exp, trackpilot_start, trackpilot.
 std::vector<std::string> preset_names();
 
 /// The preset called `name`; throws tp::params::ParamError listing the known names otherwise.

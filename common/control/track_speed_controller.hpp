@@ -47,11 +47,11 @@ namespace tp::control {
 
 /// The five gains of Eq. 18, 19, 24-25 (Table 3 names in brackets). Defaults: preset "trackpilot".
 struct ControlGains {
-  double k_v_p = 20.0;    ///< k_vP [1/s] (k_sigma1), Eq. 14/18
-  double k_v_i = 50.0;    ///< k_vI [1/s^2] (k_sigma2), Eq. 14/18
-  double k_psi_d = 10.0;  ///< k_psiD [1/s] (k_delta1), Eq. 15/19
-  double k_psi_p = 50.0;  ///< k_psiP [1/s^2] (k_delta2), Eq. 15/19
-  double k_psi = 3.0;     ///< k_psi [(rad/s)/rad] direct heading term, Eq. 24-25 (Table 2's "k_v")
+  double k_v_p = 4.2;      ///< k_vP [1/s] (k_sigma1), Eq. 14/18
+  double k_v_i = 3.26;     ///< k_vI [1/s^2] (k_sigma2), Eq. 14/18
+  double k_psi_d = 22.5;   ///< k_psiD [1/s] (k_delta1), Eq. 15/19
+  double k_psi_p = 31.25;  ///< k_psiP [1/s^2] (k_delta2), Eq. 15/19
+  double k_psi = 10.7;     ///< k_psi [(rad/s)/rad] direct heading term, Eq. 24-25 (Table 2's "k_v")
 };
 
 /// Parameters of the controller. The vehicle geometry (b, r) used in Eq. 19 and 22-25 comes from

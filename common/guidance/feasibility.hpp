@@ -34,12 +34,15 @@
 //     radius R_blend = h_i / tan(|dchi_i| / 2) (Path::project_filleted), a little smaller. The
 //     vehicle flies R_turn = max(R_blend, R_min(v_i)), starting the turn h_i before the way point
 //     but late by its heading lag v_i tau (tau = heading_lag_s, the heading loop's time constant,
-//     control_presets.hpp: ~1.1 s). An arc of radius R_turn started a = h_i - v_i tau before the
-//     corner ends, after turning dchi, at this signed distance outside the outgoing segment (the
-//     overshoot):
+//     control_presets.hpp: ~0.56 s for the default preset, 1.1 s for trackpilot_start). An arc
+//     of radius R_turn started a = h_i - v_i tau before the corner ends, after turning dchi, at
+//     this signed distance outside the outgoing segment (the overshoot):
 //        e_i = R_turn (1 - cos dchi) - a sin |dchi|                 (plane geometry)
 //     e_i > warn_overshoot_m is a warning, e_i > max_overshoot_m an error. A finely sampled arc
-//     (R_blend = its radius) gives e_i of a few mm.
+//     (R_blend = its radius) gives e_i of a few mm. With the default preset (tau 0.6 s), predicted
+//     against simulated (tp-sil, seed 7): 90 deg at 0.1 m/s 0.06 / 0.054 m, 60 deg at 0.2 m/s
+//     0.10 / 0.068 m; 170 deg hairpins are under-predicted at 0.1 m/s (0.14 / 0.27 m: the heading
+//     loop saturates) and over-predicted at 0.3 m/s (1.14 / 0.62 m, an error either way).
 //  4. Settling: linearised LOS on a straight segment, de/ds = -e / Delta (Delta = K L, Eq. 11's
 //     look-ahead; tangent law: e' = -v sin(atan(e/Delta))), so the transient of a corner decays
 //     over a distance Delta. A segment shorter than Delta between two corners of at least
@@ -87,7 +90,7 @@ struct FeasibilityParams {
   double min_speed_m_s = 0.02;          ///< guidance.min_speed_m_s [m/s]
   double tangent_blend_m = 0.3;         ///< guidance.tangent_blend_m [m]
   std::string corner_model = "fillet";  ///< guidance.corner_model: "fillet" or "blend"
-  double heading_lag_s = 1.1;           ///< tau: time constant of the heading loop [s]
+  double heading_lag_s = 0.6;           ///< tau: time constant of the heading loop [s]
   double min_yaw_rate_rad_s = 0.05;     ///< below this steering authority at v: warning [rad/s]
   double warn_overshoot_m = 0.1;        ///< predicted overshoot / cut above this: warning [m]
   double max_overshoot_m = 0.3;         ///< predicted overshoot above this: error [m]

@@ -37,7 +37,8 @@ void GuidanceParams::declare(tp::params::Registry& r, const std::string& p) {
       .add(p + "max_heading_rate_rad_s", &max_heading_rate_rad_s, "rad/s", 1e-3, 10.0,
            "bound on the differentiated psi_d before the low-pass")
       .add(p + "ilos_gain", &ilos_gain, "-", 0.0, 10.0,
-           "ILOS integral gain sigma (tangent_los only); 0 = plain LOS")
+           "ILOS integral gain sigma (tangent_los only: Eq. 11 has no integral and ignores it); "
+           "0 = plain LOS")
       .add(p + "ilos_max_offset_m", &ilos_max_offset_m, "m", 1e-3, 10.0,
            "anti-windup bound on the ILOS offset sigma*y_int")
       .add(p + "tangent_blend_m", &tangent_blend_m, "m", 0.0, 10.0,
@@ -47,7 +48,9 @@ void GuidanceParams::declare(tp::params::Registry& r, const std::string& p) {
            "feed-forward",
            {"blend", "fillet"})
       .add(p + "curvature_preview_s", &curvature_preview_s, "s", 0.0, 10.0,
-           "lead of the curvature feed-forward over the path (corner_model fillet)");
+           "lead of the curvature feed-forward over the path (corner_model fillet)")
+      .add(p + "min_fillet_radius_m", &min_fillet_radius_m, "m", 0.0, 100.0,
+           "corners needing a tighter fillet keep the linear blend (corner_model fillet)");
 }
 
 void GuidanceParams::validate() const {
@@ -69,8 +72,8 @@ void GuidanceParams::validate() const {
           "guidance.corner_model: '" + corner_model + "' is not blend or fillet");
   require(std::isfinite(curvature_preview_s) && curvature_preview_s >= 0,
           "guidance.curvature_preview_s must be finite and >= 0");
-  require(!(law == "paper_los" && ilos_gain > 0),
-          "guidance: ilos_gain > 0 has no effect with law paper_los (Eq. 11 has no integral)");
+  require(std::isfinite(min_fillet_radius_m) && min_fillet_radius_m >= 0,
+          "guidance.min_fillet_radius_m must be finite and >= 0");
 }
 
 LosGuidance::LosGuidance(const Mission& mission, const GuidanceParams& params)
@@ -148,7 +151,8 @@ GuidanceOutput LosGuidance::compute(double x_m, double y_m, double yaw_rad, doub
     offset_m = params_.ilos_gain * st.y_int;
     double chi_rad = 0;
     if (fillet_) {
-      const FilletProjection f = path_.project_filleted(p, s_m, x_m, y_m, params_.tangent_blend_m);
+      const FilletProjection f = path_.project_filleted(p, s_m, x_m, y_m, params_.tangent_blend_m,
+                                                        params_.min_fillet_radius_m);
       chi_rad = f.tangent_rad;
       e_m = f.cross_track_m;
     } else {
@@ -194,9 +198,14 @@ GuidanceOutput LosGuidance::compute(double x_m, double y_m, double yaw_rad, doub
   }
   double rate_rad_s = st.rate_rad_s;
   if (fillet_) {
-    rate_rad_s +=
-        speed_m_s * path_.fillet_curvature_1_m(s_m + speed_m_s * params_.curvature_preview_s,
-                                               params_.tangent_blend_m);
+    // The path turns at kappa ds/dt; ds/dt = U cos(psi - chi_t) for a vehicle at speed U, and
+    // none when it faces away (a vehicle pivoting on the spot must not be told to keep turning).
+    const double progress = std::max(0.0, std::cos(yaw_rad - (psi_rad - correction_rad)));
+    const double kappa =
+        path_.fillet_curvature_1_m(s_m + speed_m_s * params_.curvature_preview_s,
+                                   params_.tangent_blend_m, params_.min_fillet_radius_m);
+    rate_rad_s += std::clamp(speed_m_s * progress * kappa, -params_.max_heading_rate_rad_s,
+                             params_.max_heading_rate_rad_s);
   }
   out.reference = {speed_m_s, psi_rad, rate_rad_s};
   status.heading_error_rad = wrap_angle_rad(psi_rad - yaw_rad);

@@ -50,7 +50,7 @@ struct GuidanceParams {
   /// paper law switching segment) then cannot kick the feed-forward of Eq. 22-25.
   double max_heading_rate_rad_s = 0.5;
   /// sigma of ILOS [-] (tangent law only); 0 disables the integral term.
-  double ilos_gain = 0.0;
+  double ilos_gain = 0.59;  // tp-tune's value (sim/bench/tuned/trackpilot.sets)
   /// Anti-windup: |sigma y_int| is held within this [m].
   double ilos_max_offset_m = 0.3;
   /// Length over which the tangent turns across an interior way point [m] (tangent law).
@@ -60,12 +60,17 @@ struct GuidanceParams {
   ///            the segment's and the heading rate the filtered difference quotient of psi_d;
   ///  "fillet": the path is the polyline with a circular arc at each corner (Path::
   ///            project_filleted); chi_t and the cross-track error are the filleted path's, and the
-  ///            heading rate is U kappa(s + U t_p), the arc's curvature previewed t_p ahead, plus
-  ///            the filtered rate of the LOS correction term only.
+  ///            heading rate is U kappa(s + U t_p) cos(psi - chi_t), the arc's curvature previewed
+  ///            t_p ahead at the speed the vehicle makes along the path (none while it faces away
+  ///            from it), bounded by max_heading_rate_rad_s, plus the filtered rate of the LOS
+  ///            correction term only.
   std::string corner_model = "fillet";
   /// t_p of the curvature feed-forward [s] ("fillet"): the yaw-rate reference leads the path by
   /// this much, for the lag of the heading loop.
-  double curvature_preview_s = 0.0;
+  double curvature_preview_s = 0.1;
+  /// Corners whose fillet would be tighter than this [m] keep the linear blend ("fillet"): see
+  /// Path::project_filleted (hairpins).
+  double min_fillet_radius_m = 0.1;
 
   void declare(tp::params::Registry& r, const std::string& prefix = "guidance.");
   /// Throws tp::params::ParamError naming the contradiction.

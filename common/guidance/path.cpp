@@ -119,7 +119,7 @@ double Path::tangent_heading_rad(double s_m, double blend_m) const {
   return wrap_angle_rad(heading_[i - 1] + turn * (ds + h) / (2 * h));
 }
 
-Path::Corner Path::corner(std::size_t i, double blend_m) const {
+Path::Corner Path::corner(std::size_t i, double blend_m, double min_radius_m) const {
   Corner c;
   if (i == 0 || i + 1 >= wp_.size()) {
     return c;
@@ -128,12 +128,17 @@ Path::Corner Path::corner(std::size_t i, double blend_m) const {
   c.h_m = std::min({blend_m / 2, len_[i - 1] / 2, len_[i] / 2});
   // Below 1e-9 rad the radius is beyond any path's size; a reversal (|turn| = pi) has no
   // tangent arc.
-  if (!(c.h_m > 0) || std::abs(turn) < 1e-9 || std::abs(turn) > kPi - 1e-6) {
+  if (!(c.h_m > 0) || std::abs(turn) < 1e-9) {
+    return c;
+  }
+  c.turn_rad = turn;
+  c.sign = turn > 0 ? 1.0 : -1.0;
+  c.rho_m = std::abs(turn) > kPi - 1e-6 ? 0.0 : c.h_m / std::tan(std::abs(turn) / 2);
+  if (!(c.rho_m > 0) || c.rho_m < min_radius_m) {
+    c.sharp = true;
     return c;
   }
   c.rounded = true;
-  c.sign = turn > 0 ? 1.0 : -1.0;
-  c.rho_m = c.h_m / std::tan(std::abs(turn) / 2);
   const double h0 = heading_[i - 1];
   const double tx = wp_[i].x_m - c.h_m * std::cos(h0);  // first tangent point
   const double ty = wp_[i].y_m - c.h_m * std::sin(h0);
@@ -142,16 +147,22 @@ Path::Corner Path::corner(std::size_t i, double blend_m) const {
 }
 
 FilletProjection Path::project_filleted(const SegmentProjection& p, double s_m, double x_m,
-                                        double y_m, double blend_m) const {
+                                        double y_m, double blend_m, double min_radius_m) const {
   require_finite(x_m, y_m, "point");
-  if (!std::isfinite(blend_m) || blend_m < 0) {
+  if (!std::isfinite(blend_m) || blend_m < 0 || !std::isfinite(min_radius_m)) {
     throw std::invalid_argument("path: blend_m must be finite and >= 0");
   }
   FilletProjection out;
   out.cross_track_m = p.cross_track_m;
   out.tangent_rad = heading_.at(p.segment);
   const std::size_t i = nearer_corner(s_m);
-  const Corner c = corner(i, blend_m);
+  const Corner c = corner(i, blend_m, min_radius_m);
+  if (c.sharp) {
+    out.blended = true;
+    out.tangent_rad = tangent_heading_rad(s_m, blend_m);
+    out.curvature_1_m = fillet_curvature_1_m(s_m, blend_m, min_radius_m);
+    return out;
+  }
   if (!c.rounded) {
     return out;
   }
@@ -177,16 +188,18 @@ FilletProjection Path::project_filleted(const SegmentProjection& p, double s_m, 
   return out;
 }
 
-double Path::fillet_curvature_1_m(double s_m, double blend_m) const {
-  if (!std::isfinite(s_m) || !std::isfinite(blend_m) || blend_m < 0) {
+double Path::fillet_curvature_1_m(double s_m, double blend_m, double min_radius_m) const {
+  if (!std::isfinite(s_m) || !std::isfinite(blend_m) || blend_m < 0 ||
+      !std::isfinite(min_radius_m)) {
     throw std::invalid_argument("path: s_m and blend_m must be finite, blend_m >= 0");
   }
   const std::size_t i = nearer_corner(s_m);
-  const Corner c = corner(i, blend_m);
-  if (!c.rounded || std::abs(s_m - cum_[i]) >= c.h_m) {
+  const Corner c = corner(i, blend_m, min_radius_m);
+  if ((!c.rounded && !c.sharp) || std::abs(s_m - cum_[i]) >= c.h_m) {
     return 0.0;
   }
-  return c.sign / c.rho_m;
+  // The linear blend turns the tangent by turn over 2 h of s: that is its curvature.
+  return c.sharp ? c.turn_rad / (2 * c.h_m) : c.sign / c.rho_m;
 }
 
 PolylineDistance Path::distance_to_path(double x_m, double y_m) const {

@@ -41,6 +41,7 @@ struct FilletProjection {
   double tangent_rad = 0;    ///< path direction at the nearest point, (-pi, pi]
   double curvature_1_m = 0;  ///< signed curvature there [1/m], positive turning left
   bool on_arc = false;       ///< the nearest point lies on a corner's arc
+  bool blended = false;      ///< the corner is too sharp for its fillet: the linear blend is used
 };
 
 /// The nearest point of the whole polyline.
@@ -101,12 +102,17 @@ class Path {
   /// (h = half a segment) the fillets join into the arc itself.
   /// `p` is the projection on the active segment and s_m its along-track distance; the corner
   /// used is the one nearer to s_m, and the arc when the point lies between its tangent points.
+  /// A corner whose fillet radius would be below min_radius_m (a hairpin: rho = h / tan(|turn|/2)
+  /// shrinks to nothing as the turn nears 180 deg, and near so small an arc's centre its tangent
+  /// direction is noise) is not rounded: there the tangent is tangent_heading_rad's linear blend,
+  /// the cross-track error the segment's, and the curvature the blend's own, turn / (2 h).
   FilletProjection project_filleted(const SegmentProjection& p, double s_m, double x_m, double y_m,
-                                    double blend_m) const;
+                                    double blend_m, double min_radius_m = 0.0) const;
 
   /// Signed curvature [1/m] of the filleted path at along-track distance s_m of the polyline
-  /// (1/rho within h of a way point, 0 elsewhere and beyond the ends).
-  double fillet_curvature_1_m(double s_m, double blend_m) const;
+  /// (1/rho within h of a way point, 0 elsewhere and beyond the ends; turn / (2 h) at a corner too
+  /// sharp for min_radius_m, as project_filleted).
+  double fillet_curvature_1_m(double s_m, double blend_m, double min_radius_m = 0.0) const;
 
   /// The distance from (x_m, y_m) to the nearest point of the whole polyline (not extended).
   PolylineDistance distance_to_path(double x_m, double y_m) const;
@@ -122,13 +128,15 @@ class Path {
 
   struct Corner {
     bool rounded = false;  // a fillet exists (interior way point, turn and h > 0)
+    bool sharp = false;    // an interior corner with a turn, too sharp for min_radius_m
+    double turn_rad = 0;   // heading change across the way point, (-pi, pi]
     double h_m = 0;        // distance of the tangent points from the way point
     double rho_m = 0;      // fillet radius
     double sign = 0;       // +1 left turn, -1 right turn
     Point2 centre;
   };
   // The corner of way point i for blend_m; i must be interior for a fillet.
-  Corner corner(std::size_t i, double blend_m) const;
+  Corner corner(std::size_t i, double blend_m, double min_radius_m) const;
   // The way point whose corner is nearer to along-track s_m (may be an end point).
   std::size_t nearer_corner(double s_m) const;
 };

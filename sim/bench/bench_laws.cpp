@@ -151,7 +151,7 @@ std::vector<std::string> law_stack_sets(LawKind kind) {
     case LawKind::Trackpilot:
       return {"guidance.law=tangent_los"};
     case LawKind::LosKinematic:
-      return {"guidance.law=tangent_los", "guidance.corner_model=blend"};
+      return {"guidance.law=tangent_los", "guidance.corner_model=blend", "guidance.ilos_gain=0"};
     case LawKind::PurePursuit:
     case LawKind::Stanley:
       return {};

@@ -76,7 +76,8 @@ struct Contender {
 /// The stack overrides every contender of `kind` starts from: trackpilot flies the tangent LOS
 /// (with its default fillet corners); los_kinematic the same law with the plain "blend" corners
 /// and the differentiated psi_d rate, i.e. Fossen's tangent LOS as a user would take it, so the
-/// fillet and curvature feed-forward of trackpilot's guidance are not credited to the baseline.
+/// fillet, curvature feed-forward and ILOS integral of trackpilot's guidance are not credited to
+/// the baseline.
 /// The other baselines do not use guidance's law.
 std::vector<std::string> law_stack_sets(LawKind kind);
 

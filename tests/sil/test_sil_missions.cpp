@@ -1,9 +1,11 @@
 // Simulation-in-the-loop: libraries + plant in one process, on the paper's manoeuvres.
 //
-// Bounds (max distance from the path, trackpilot defaults: tangent LOS, preset "trackpilot",
-// plant-model slip curve) were measured over sensor seeds 1-5 and set at about 1.5x the worst
-// seen, rounded up; README.md lists the measured values. The 1.0 m circle at 0.1 m/s is the
-// paper's headline: 0.1 m maximum error on the scale vehicle; trackpilot must stay well under.
+// Bounds (max distance from the path, trackpilot defaults: tangent LOS with fillet corners, preset
+// "trackpilot", plant-model slip curve) were measured over sensor seeds 1-5 and set at about 1.5x
+// the worst seen, rounded up; README.md lists the measured values. Tightened in session 3 with
+// the fillet corners and the tuned preset (they were 0.02-0.06 m max, 0.01-0.035 m RMS). The 1.0 m
+// circle at 0.1 m/s is the paper's headline: 0.1 m maximum error on the scale vehicle; trackpilot
+// must stay well under.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -52,12 +54,12 @@ TEST_P(PaperManoeuvre, CompletesWithinBoundOverSeeds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, PaperManoeuvre,
-                         ::testing::Values(Case{"lane_change_0p05", 0.02, 0.01},      // Fig. 6-7
-                                           Case{"turn_lane_change_0p1", 0.05, 0.03},  // Fig. 8
-                                           Case{"lane_change_0p1", 0.035, 0.015},     // Fig. 12-13
-                                           Case{"double_lane_change_0p1", 0.06,
-                                                0.03},                           // Fig. 14-15
-                                           Case{"circle_r1_0p1", 0.05, 0.035}),  // Fig. 16-17
+                         ::testing::Values(Case{"lane_change_0p05", 0.02, 0.004},      // Fig. 6-7
+                                           Case{"turn_lane_change_0p1", 0.021, 0.01},  // Fig. 8
+                                           Case{"lane_change_0p1", 0.02, 0.006},       // Fig. 12-13
+                                           Case{"double_lane_change_0p1", 0.033,
+                                                0.009},                           // Fig. 14-15
+                                           Case{"circle_r1_0p1", 0.014, 0.006}),  // Fig. 16-17
                          [](const auto& p) { return std::string(p.param.mission); });
 
 // The paper's LOS law (Eq. 11) aims from the vehicle at a point K*L ahead on the path; on a

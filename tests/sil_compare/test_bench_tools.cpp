@@ -137,7 +137,7 @@ TEST(Tunables, DefaultsStartAtTheConfiguredValues) {
   const auto t = make_tunables(LawKind::Trackpilot, cfg, BaselineParams{});
   ASSERT_EQ(t.size(), 6u);
   EXPECT_EQ(t[0].name, "control.k_v_p");
-  EXPECT_DOUBLE_EQ(t[0].value, 20.0);  // preset trackpilot
+  EXPECT_DOUBLE_EQ(t[0].value, 4.2);  // preset trackpilot
   EXPECT_EQ(t[5].name, "los_k");
   EXPECT_THROW(make_tunables(LawKind::Stanley, cfg, BaselineParams{}, {"control.k_psi"}),
                tp::params::ParamError);

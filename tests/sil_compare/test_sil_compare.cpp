@@ -4,18 +4,19 @@
 //
 // Measured (nominal plant, sensor seed 7 of deploy/config/sim.yaml; tp-compare), RMS / max
 // cross-track error [m], with trackpilot's fillet corners and curvature feed-forward (guidance.
-// corner_model, the default since session 3):
+// corner_model) and the tuned default preset, both since session 3:
 //   paper_sim 0.312 / 0.404, paper_exp 0.261 / 0.330,
-//   trackpilot (default preset, K = 1)      0.0167 / 0.025
+//   trackpilot (default preset, K = 1)      0.0029 / 0.007  (trackpilot_start gains: 0.0167)
 //   rpp 0.0083, stanley 0.0048, los_kinematic 0.0213 (library defaults)
 //   trackpilot_tuned (sim/bench/tuned)      0.0023 / 0.008
 //   rpp_tuned 0.0026, stanley_tuned 0.0037, los_kinematic_tuned 0.0041
-// The first half of the aim holds with a wide margin. The second holds for the tuned trackpilot
-// against rpp and los_kinematic as a user takes them (library defaults), on every seed; not against
-// Stanley as shipped (1.47x to 2.20x over sensor seeds 1..10, mean 1.71x; 2.10x on this seed), nor
-// against the baselines that tp-tune tuned on the same objective (means over seeds 1..10: rpp
-// 0.96x, stanley 1.25x, los_kinematic 1.39x). At this scale (a few mm on a 0.1 m aim) every tuned
-// law is near a floor that no controller sets alone:
+// The default trackpilot (tuned preset, the missions' own K = 1) is 2.8 mm mean over seeds 1..10,
+// close to the tuned set (2.6 mm, K = 0.25). The first half of the aim holds with a wide margin.
+// The second holds for the tuned trackpilot against rpp and los_kinematic as a user takes them
+// (library defaults), on every seed; not against Stanley as shipped (1.47x to 2.20x over sensor
+// seeds 1..10, mean 1.71x; 2.10x on this seed), nor against the baselines that tp-tune tuned on the
+// same objective (means over seeds 1..10: rpp 0.96x, stanley 1.25x, los_kinematic 1.39x). At this
+// scale (a few mm on a 0.1 m aim) every tuned law is near a floor that no controller sets alone:
 //  - the mission is a polygon of 10 deg chords; a vehicle on the circle through the way points is
 //    2.8 mm RMS from it, one on the inscribed circle (the fillets at full blend) 1.7 mm, the best
 //    circle 1.1 mm;
@@ -114,13 +115,13 @@ TEST(Circle, EveryContenderCompletesWithoutFailsafe) {
 }
 
 TEST(Circle, TrackpilotMaxErrorWellUnderThePapers) {
-  // Paper: 0.1 m. Measured 0.025 m (default) and 0.008 m (tuned).
+  // Paper: 0.1 m. Measured 0.007 m (default) and 0.008 m (tuned).
   EXPECT_LT(summary("trackpilot").max_cross_track_m, 0.05);
   EXPECT_LT(summary("trackpilot_tuned").max_cross_track_m, 0.015);
 }
 
 TEST(Circle, TrackpilotRmsAtLeastTwiceLowerThanThePapersController) {
-  // Measured 18.7x / 15.6x (default) and 136x / 113x (tuned): Eq. 11 cuts the circle.
+  // Measured 106x / 88x (default) and 136x / 113x (tuned): Eq. 11 cuts the circle.
   for (const char* paper : {"paper_sim", "paper_exp"}) {
     EXPECT_GT(rms(paper), 2.0 * rms("trackpilot")) << paper;
     EXPECT_GT(rms(paper), 2.0 * rms("trackpilot_tuned")) << paper;
@@ -149,10 +150,10 @@ TEST(Circle, DISABLED_TunedTrackpilotRmsAtLeastTwiceLowerThanStanleyAndEveryTune
 // The measured standing of the defaults: bands of about +-25 % around the measured RMS ratios.
 TEST(Circle, MeasuredStandingOfTheDefaults) {
   const double tp = rms("trackpilot");
-  // The same guidance law with the plain blend corners and no slip model.
-  EXPECT_NEAR(rms("los_kinematic") / tp, 1.27, 0.3);
-  EXPECT_NEAR(rms("rpp") / tp, 0.50, 0.12);  // Nav2 defaults, 0.3 m look-ahead
-  EXPECT_NEAR(rms("stanley") / tp, 0.29, 0.07);
+  // The same guidance law with the plain blend corners, no ILOS and no slip model.
+  EXPECT_NEAR(rms("los_kinematic") / tp, 7.23, 1.8);
+  EXPECT_NEAR(rms("rpp") / tp, 2.83, 0.7);  // Nav2 defaults, 0.3 m look-ahead
+  EXPECT_NEAR(rms("stanley") / tp, 1.64, 0.4);
 }
 
 // Each controller tuned by tp-tune with the same objective and scenarios (sim/bench/tuned).
@@ -165,9 +166,12 @@ TEST(Circle, MeasuredStandingTunedAgainstTuned) {
 
 // What the slip model and the velocity PI do buy: the desired speed is kept, the kinematic laws
 // run below it by the soil's slip (and pure pursuit slows down further in the turn).
-TEST(Circle, TrackpilotKeepsTheSpeedAtLeastThreeTimesBetter) {
+// Measured: trackpilot 0.0032 m/s against 0.0072 (stanley, los_kinematic) and 0.0144 (rpp). The
+// bound was 3x with the trackpilot_start gains (0.0015 m/s); the tuned default's softer velocity
+// PI (k_vP 4.2, k_vI 3.26 against 20, 50) trades some of it for the path, so it is now 2x.
+TEST(Circle, TrackpilotKeepsTheSpeedAtLeastTwiceBetter) {
   for (const char* b : {"rpp", "stanley", "los_kinematic"}) {
-    EXPECT_GT(summary(b).rms_speed_error_m_s, 3.0 * summary("trackpilot").rms_speed_error_m_s) << b;
+    EXPECT_GT(summary(b).rms_speed_error_m_s, 2.0 * summary("trackpilot").rms_speed_error_m_s) << b;
     EXPECT_GT(summary(b).duration_s, summary("trackpilot").duration_s) << b;
   }
 }

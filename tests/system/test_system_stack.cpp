@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -57,7 +58,7 @@ std::optional<T> wait_for(tp::bus::Bus& bus, tp::bus::Reader<T>& r, Pred pred,
 }  // namespace
 
 // The lane change of Fig. 12, uploaded and flown by the operator tool. Bound: the in-process
-// (SIL) bound of 0.035 m plus 0.01 m for what the bus changes (up to one period of extra
+// (SIL) bound of 0.02 m plus 0.01 m for what the bus changes (up to one period of extra
 // latency per hop, and scheduling on a loaded 2-core machine).
 TEST(SystemStack, LaneChangeMissionCompletesOverFastDds) {
   const std::string m = mission_file("lane_change_0p1");
@@ -67,9 +68,11 @@ TEST(SystemStack, LaneChangeMissionCompletesOverFastDds) {
   std::ifstream f(s.dir() + "/run/summary.json");
   ASSERT_TRUE(f.good()) << logs(s);
   const auto j = nlohmann::json::parse(f);
+  std::cout << "lane change over Fast DDS: max " << j["max_cross_track_m"] << " m, RMS "
+            << j["rms_cross_track_m"] << " m, speed RMS " << j["rms_speed_error_m_s"] << " m/s\n";
   EXPECT_EQ(j["outcome"], "completed");
-  EXPECT_LT(j["max_cross_track_m"].get<double>(), 0.045) << logs(s);
-  EXPECT_LT(j["rms_cross_track_m"].get<double>(), 0.02) << logs(s);
+  EXPECT_LT(j["max_cross_track_m"].get<double>(), 0.03) << logs(s);
+  EXPECT_LT(j["rms_cross_track_m"].get<double>(), 0.01) << logs(s);
   EXPECT_LT(j["rms_speed_error_m_s"].get<double>(), 0.015) << logs(s);
   EXPECT_GT(j["duration_s"].get<double>(), 30.0);  // it really drove the 4.9 m path
   EXPECT_TRUE(std::ifstream(s.dir() + "/run/trajectory.png").good());

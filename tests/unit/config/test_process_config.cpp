@@ -139,9 +139,9 @@ TEST_F(ConfigTest, CustomPresetKeepsTheFileGains) {
   c.validate(config_dir());
   EXPECT_EQ(c.controller.gains.k_v_p, 33.0);
   EXPECT_EQ(c.controller.gains.k_psi_p, 12.5);
-  EXPECT_EQ(c.controller.gains.k_v_i, 50.0) << "unset gains keep their defaults";
-  EXPECT_EQ(c.controller.gains.k_psi_d, 10.0);
-  EXPECT_EQ(c.controller.gains.k_psi, 3.0);
+  EXPECT_EQ(c.controller.gains.k_v_i, 3.26) << "unset gains keep their defaults";
+  EXPECT_EQ(c.controller.gains.k_psi_d, 22.5);
+  EXPECT_EQ(c.controller.gains.k_psi, 10.7);
   EXPECT_EQ(c.controller.model_inertia_kg_m2, 250.0);
 }
 
@@ -189,7 +189,7 @@ TEST_F(ConfigTest, DeployFilesLoadIntoControlConfig) {
   EXPECT_EQ(c.vehicle.half_gauge_m, 0.275);
   EXPECT_EQ(c.vehicle.sprocket_radius_m, 0.05);
   // The trackpilot preset is the ControlGains defaults with the physical inertia.
-  EXPECT_EQ(c.controller.gains.k_psi, 3.0);
+  EXPECT_EQ(c.controller.gains.k_psi, 10.7);
   EXPECT_EQ(c.controller.model_inertia_kg_m2, 19.1);
   EXPECT_NEAR(c.curve().zero_force_slip(), 0.03, 0.001);
 }

@@ -15,7 +15,8 @@ using tp::control::find_preset;
 using tp::control::preset_names;
 
 TEST(ControlPresets, NamesInOrder) {
-  EXPECT_EQ(preset_names(), (std::vector<std::string>{"paper_sim", "paper_exp", "trackpilot"}));
+  EXPECT_EQ(preset_names(),
+            (std::vector<std::string>{"paper_sim", "paper_exp", "trackpilot_start", "trackpilot"}));
 }
 
 TEST(ControlPresets, PaperSimIsTable2) {
@@ -50,6 +51,17 @@ TEST(ControlPresets, TrackpilotUsesThePhysicalInertiaAndIsTheDefault) {
   EXPECT_DOUBLE_EQ(p.gains.k_psi_d, defaults.gains.k_psi_d);
   EXPECT_DOUBLE_EQ(p.gains.k_psi_p, defaults.gains.k_psi_p);
   EXPECT_DOUBLE_EQ(p.gains.k_psi, defaults.gains.k_psi);
+  EXPECT_DOUBLE_EQ(p.gains.k_psi, 10.7);  // sim/bench/tuned/trackpilot.sets, rounded
+  EXPECT_DOUBLE_EQ(p.los_k, 0.25);
+}
+
+TEST(ControlPresets, TrackpilotStartIsTheAnalyticalDesign) {
+  const auto& p = find_preset("trackpilot_start");
+  EXPECT_DOUBLE_EQ(p.model_inertia_kg_m2, 19.1);
+  EXPECT_DOUBLE_EQ(p.gains.k_v_p, 20.0);
+  EXPECT_DOUBLE_EQ(p.gains.k_v_i, 50.0);
+  EXPECT_DOUBLE_EQ(p.gains.k_psi_d, 10.0);
+  EXPECT_DOUBLE_EQ(p.gains.k_psi_p, 50.0);
   EXPECT_DOUBLE_EQ(p.gains.k_psi, 3.0);
 }
 
@@ -76,7 +88,7 @@ TEST(ControlPresets, UnknownNameListsTheKnownOnes) {
     EXPECT_NE(what.find("'paper'"), std::string::npos);
     for (const auto& n : preset_names()) EXPECT_NE(what.find(n), std::string::npos) << what;
   }
-  EXPECT_DOUBLE_EQ(p.gains.k_psi, 3.0);  // untouched
+  EXPECT_DOUBLE_EQ(p.gains.k_psi, 10.7);  // untouched
 }
 
 namespace {
@@ -134,11 +146,21 @@ StepResponse heading_step(const std::string& preset, double plant_inertia_kg_m2,
 
 }  // namespace
 
-TEST(ControlPresets, TrackpilotHeadingLoopIsWellDampedOnThePhysicalPlant) {
-  const StepResponse r = heading_step("trackpilot", 19.1, 15.0);
+TEST(ControlPresets, TrackpilotStartHeadingLoopIsWellDampedOnThePhysicalPlant) {
+  const StepResponse r = heading_step("trackpilot_start", 19.1, 15.0);
   // Design: first order at ~0.9 1/s at 0.1 m/s (time constant ~1.1 s).
   EXPECT_GT(r.time_to_63_s, 0.5);
   EXPECT_LT(r.time_to_63_s, 2.0);
+  EXPECT_LT(r.overshoot_rad, 0.01);  // 5 % of the step
+  EXPECT_LT(std::abs(r.final_error_rad), 1e-3);
+  EXPECT_NEAR(r.final_speed_m_s, 0.1, 2e-3);
+}
+
+TEST(ControlPresets, TrackpilotHeadingLoopIsFasterAndStillWellDamped) {
+  const StepResponse r = heading_step("trackpilot", 19.1, 15.0);
+  // The same model gives ~1.8 1/s at 0.1 m/s for the tuned gains (time constant ~0.56 s).
+  EXPECT_GT(r.time_to_63_s, 0.25);
+  EXPECT_LT(r.time_to_63_s, 1.0);
   EXPECT_LT(r.overshoot_rad, 0.01);  // 5 % of the step
   EXPECT_LT(std::abs(r.final_error_rad), 1e-3);
   EXPECT_NEAR(r.final_speed_m_s, 0.1, 2e-3);

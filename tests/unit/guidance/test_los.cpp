@@ -32,6 +32,7 @@ tg::GuidanceParams raw_rate() {
   tg::GuidanceParams p;
   p.heading_rate_filter_tau_s = 0.0;
   p.min_speed_m_s = 0.0;
+  p.ilos_gain = 0.0;  // plain LOS: psi_d = chi - atan(e / Delta) exactly
   return p;
 }
 }  // namespace
@@ -199,6 +200,48 @@ TEST(Fillet, FeedsTheArcCurvatureForwardWithItsPreview) {
   EXPECT_DOUBLE_EQ(out.reference.heading_rate_rad_s, 0.0);
 }
 
+TEST(Fillet, NoFeedForwardWhileFacingAwayAndBoundedByTheRateLimit) {
+  tg::GuidanceParams p = raw_rate();
+  p.law = "tangent_los";
+  p.corner_model = "fillet";
+  p.tangent_blend_m = 1.0;
+  const double c = std::sqrt(0.5);
+  // On the arc but facing back along it (a vehicle pivoting on the spot): no feed-forward.
+  tg::LosGuidance away(ell(tg::Law::TangentLos), p);
+  auto out = away.update(1.5 + 0.5 * c, 0.5 - 0.5 * c, kPi / 4 + kPi, 0.1);
+  EXPECT_DOUBLE_EQ(out.reference.heading_rate_rad_s, 0.0);
+  // Facing 60 deg off the tangent: half of U / rho.
+  tg::LosGuidance oblique(ell(tg::Law::TangentLos), p);
+  out = oblique.update(1.5 + 0.5 * c, 0.5 - 0.5 * c, kPi / 4 + kPi / 3, 0.1);
+  EXPECT_NEAR(out.reference.heading_rate_rad_s, 0.5 * out.reference.speed_m_s / 0.5, 1e-9);
+  // A tight limit bounds it.
+  p.max_heading_rate_rad_s = 0.1;
+  tg::LosGuidance bounded(ell(tg::Law::TangentLos), p);
+  out = bounded.update(1.5 + 0.5 * c, 0.5 - 0.5 * c, kPi / 4, 0.1);
+  EXPECT_DOUBLE_EQ(out.reference.heading_rate_rad_s, 0.1);
+}
+
+TEST(Fillet, AHairpinKeepsTheLinearBlend) {
+  // 170 deg left at (2, 0), blend 0.4 m: the fillet radius would be 0.2 tan(5 deg) = 17 mm, under
+  // min_fillet_radius_m, so the tangent blends linearly over s in [1.8, 2.2] and the curvature fed
+  // forward is the blend's, turn / 0.4 m.
+  const double a = 170 * kPi / 180;
+  const tg::Mission m = mission({{0, 0, 0.1}, {2, 0, 0.1}, {2 + std::cos(a), std::sin(a), 0.1}},
+                                tg::Law::TangentLos);
+  tg::GuidanceParams p = raw_rate();
+  p.law = "tangent_los";
+  p.corner_model = "fillet";
+  p.tangent_blend_m = 0.4;
+  p.max_heading_rate_rad_s = 10.0;
+  tg::LosGuidance g(m, p);
+  const auto out = g.update(1.9, 0.0, 0.0, 0.1);  // a quarter into the blend, on the line
+  EXPECT_NEAR(out.reference.heading_rad, a / 4, 1e-9);
+  EXPECT_NEAR(out.reference.heading_rate_rad_s, 0.1 * std::cos(a / 4) * a / 0.4, 1e-9);
+  const tg::Path path(m.waypoints);
+  EXPECT_NEAR(path.fillet_curvature_1_m(2.1, 0.4, 0.1), a / 0.4, 1e-12);
+  EXPECT_NEAR(path.fillet_curvature_1_m(2.1, 0.4, 0.0), 1 / (0.2 * std::tan(5 * kPi / 180)), 1e-9);
+}
+
 TEST(Fillet, SteersOnTheArcsCrossTrackErrorNotTheSegments) {
   // 0.1 m inside the arc (towards its centre): the law steers right, back out to the arc, even
   // though the point is left of the first segment by 0.1 + 0.5 (1 - cos 45 deg) m or so.
@@ -286,8 +329,8 @@ TEST(GuidanceParams, DeclareAndValidate) {
   EXPECT_NO_THROW(p.validate());
   EXPECT_THROW(r.set("guidance.law", "pure_pursuit"), tp::params::ParamError);
   EXPECT_THROW(r.set("guidance.min_speed_m_s", "-0.1"), tp::params::ParamError);
-  p.law = "paper_los";  // ILOS and Eq. 11 contradict
-  EXPECT_THROW(p.validate(), tp::params::ParamError);
+  p.law = "paper_los";  // Eq. 11 has no integral: the (default) ILOS gain is ignored, not an error
+  EXPECT_NO_THROW(p.validate());
   p = tg::GuidanceParams{};
   p.law = "bogus";
   EXPECT_THROW(p.validate(), tp::params::ParamError);

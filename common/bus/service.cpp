@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -156,6 +158,21 @@ const std::string& config_dir() {
 double age_s(time::Nanos now, time::Nanos then) {
   if (then < 0) return std::numeric_limits<double>::infinity();
   return time::to_seconds(now - then);
+}
+
+void SampleAge::taken(time::Nanos bus_now, time::Nanos stamp) {
+  stamp_ = stamp;
+  age_when_taken_s_ = std::max(0.0, time::to_seconds(bus_now - stamp));
+  wall_taken_ = std::chrono::steady_clock::now();
+}
+
+double SampleAge::age_s(time::Nanos bus_now) const {
+  if (stamp_ < 0) return std::numeric_limits<double>::infinity();
+  const double bus_age = time::to_seconds(bus_now - stamp_);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_taken_).count();
+  if (wall_s >= kMinWall_s) return bus_age;
+  return std::min(bus_age, age_when_taken_s_ + wall_s);
 }
 
 }  // namespace tp::bus

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
@@ -77,5 +78,26 @@ const std::string& config_dir();
 
 /// Seconds between two bus stamps, or +infinity when `then` is negative ("never").
 double age_s(time::Nanos now, time::Nanos then);
+
+/// The age of the last sample a service took, for its timeouts, so that they hold at any
+/// simulation speed. The bus clock of a simulation runs N times faster than the wall; a timeout of
+/// T bus seconds would then fire after T/N wall seconds, less than a scheduling hiccup at N = 10
+/// or more (the "nav lost" / "link lost" pauses measured at --rtf 20-50). So for the first
+/// kMinWall_s of wall time after the sample was taken its age is at most its age when taken plus
+/// the wall time since; after that, the bus age. In real time (bus = wall) that is the bus age
+/// exactly; at N x real time the timeout fires after min(T, kMinWall_s) wall seconds.
+class SampleAge {
+ public:
+  static constexpr double kMinWall_s = 1.0;
+  /// The sample stamped `stamp` (bus) was taken now (`bus_now`).
+  void taken(time::Nanos bus_now, time::Nanos stamp);
+  /// +infinity before any sample.
+  double age_s(time::Nanos bus_now) const;
+
+ private:
+  time::Nanos stamp_ = -1;
+  double age_when_taken_s_ = 0;
+  std::chrono::steady_clock::time_point wall_taken_{};
+};
 
 }  // namespace tp::bus

@@ -36,17 +36,23 @@ class ControlNode {
     const double dt = last_ < 0 ? 1.0 / p_.rate_hz : tp::time::to_seconds(now - last_);
     last_ = now;
     for (auto& n : nav_r_->take()) {
-      if (n.vehicle_id().to_string() == ctx_.bus.vehicle_id()) nav_ = n;
+      if (n.vehicle_id().to_string() == ctx_.bus.vehicle_id()) {
+        nav_ = n;
+        nav_age_.taken(now, n.hdr().stamp_ns());
+      }
     }
     for (auto& r : ref_r_->take()) {
-      if (r.vehicle_id().to_string() == ctx_.bus.vehicle_id()) ref_ = r;
+      if (r.vehicle_id().to_string() == ctx_.bus.vehicle_id()) {
+        ref_ = r;
+        ref_age_.taken(now, r.hdr().stamp_ns());
+      }
     }
     std::string why_not;
     if (!nav_ || !nav_->valid()) {
       why_not = "no valid navigation";
-    } else if (tp::bus::age_s(now, nav_->hdr().stamp_ns()) > p_.nav_timeout_s) {
+    } else if (nav_age_.age_s(now) > p_.nav_timeout_s) {
       why_not = "navigation stale";
-    } else if (!ref_ || tp::bus::age_s(now, ref_->hdr().stamp_ns()) > p_.reference_timeout_s) {
+    } else if (!ref_ || ref_age_.age_s(now) > p_.reference_timeout_s) {
       why_not = "no fresh guidance reference";
     } else if (!ref_->active()) {
       why_not = "idle";
@@ -94,6 +100,7 @@ class ControlNode {
   std::unique_ptr<tp::bus::Writer<tp::msg::TrackSpeedCommand>> cmd_w_;
   std::optional<tp::msg::NavState> nav_;
   std::optional<tp::msg::GuidanceReference> ref_;
+  tp::bus::SampleAge nav_age_, ref_age_;  // timeouts that hold at any simulation speed
   tp::time::Nanos last_ = -1;
   bool was_active_ = false;
 };

@@ -80,14 +80,17 @@ class GuidanceNode {
   bool mine(const std::string& vehicle_id) const { return vehicle_id == ctx_.bus.vehicle_id(); }
 
   bool nav_ok(tp::time::Nanos now) const {
-    return nav_ && nav_->valid() && tp::bus::age_s(now, nav_->hdr().stamp_ns()) <= p_.nav_timeout_s;
+    return nav_ && nav_->valid() && nav_age_.age_s(now) <= p_.nav_timeout_s;
   }
 
   void step(tp::time::Nanos now) {
     const double dt = last_ < 0 ? 1.0 / p_.rate_hz : tp::time::to_seconds(now - last_);
     last_ = now;
     for (auto& n : nav_r_->take()) {
-      if (mine(n.vehicle_id().to_string())) nav_ = n;
+      if (mine(n.vehicle_id().to_string())) {
+        nav_ = n;
+        nav_age_.taken(now, n.hdr().stamp_ns());
+      }
     }
     for (const auto& m : mission_r_->take()) {
       if (!mine(m.vehicle_id().to_string())) continue;
@@ -103,6 +106,7 @@ class GuidanceNode {
     for (const auto& c : cmd_r_->take()) {
       if (!mine(c.vehicle_id().to_string())) continue;
       last_link_ = now;
+      link_age_.taken(now, now);
       if (c.command() == tp::msg::CMD_HEARTBEAT) continue;
       last_command_id_ = c.command_id();
       const auto cmd = to_command(c.command());
@@ -121,7 +125,7 @@ class GuidanceNode {
     const bool nav_valid = nav_ok(now);
     const double x = nav_ ? nav_->pose().x_m() : 0, y = nav_ ? nav_->pose().y_m() : 0,
                  yaw = nav_ ? nav_->pose().yaw_rad() : 0;
-    const double link_age = last_link_ < 0 ? 0.0 : tp::time::to_seconds(now - last_link_);
+    const double link_age = last_link_ < 0 ? 0.0 : link_age_.age_s(now);
     const auto out = exec_.step(x, y, yaw, nav_valid, dt > 0 ? dt : 1.0 / p_.rate_hz, link_age);
 
     tp::msg::GuidanceReference ref;
@@ -178,6 +182,7 @@ class GuidanceNode {
   std::unique_ptr<tp::bus::Writer<tp::msg::GuidanceReference>> ref_w_;
   std::unique_ptr<tp::bus::Writer<tp::msg::PathStatus>> status_w_;
   std::optional<tp::msg::NavState> nav_;
+  tp::bus::SampleAge nav_age_, link_age_;  // timeouts that hold at any simulation speed
   std::uint32_t last_command_id_ = 0;
   bool last_accepted_ = false;
   std::string reason_;

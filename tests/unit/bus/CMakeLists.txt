@@ -4,4 +4,6 @@ if(TARGET tp_bus)
     SOURCES test_mission_convert.cpp LIBS tp_bus)
   tp_add_gtest(NAME test_bus_dds LABEL unit TIMEOUT 30
     SOURCES test_bus_dds.cpp LIBS tp_bus)
+  tp_add_gtest(NAME test_bus_sample_age LABEL unit TIMEOUT 30
+    SOURCES test_sample_age.cpp LIBS tp_bus)
 endif()

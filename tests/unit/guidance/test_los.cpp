@@ -226,8 +226,8 @@ TEST(Fillet, AHairpinKeepsTheLinearBlend) {
   // min_fillet_radius_m, so the tangent blends linearly over s in [1.8, 2.2] and the curvature fed
   // forward is the blend's, turn / 0.4 m.
   const double a = 170 * kPi / 180;
-  const tg::Mission m = mission({{0, 0, 0.1}, {2, 0, 0.1}, {2 + std::cos(a), std::sin(a), 0.1}},
-                                tg::Law::TangentLos);
+  const tg::Mission m =
+      mission({{0, 0, 0.1}, {2, 0, 0.1}, {2 + std::cos(a), std::sin(a), 0.1}}, tg::Law::TangentLos);
   tg::GuidanceParams p = raw_rate();
   p.law = "tangent_los";
   p.corner_model = "fillet";

@@ -75,6 +75,8 @@ void FeasibilityParams::declare(tp::params::Registry& r, const std::string& p) {
            "guidance.tangent_blend_m: length over which the tangent turns at a way point")
       .add(p + "corner_model", &corner_model, "guidance.corner_model: how the tangent law turns",
            {"fillet", "blend"})
+      .add(p + "min_fillet_radius_m", &min_fillet_radius_m, "m", 0.0, 100.0,
+           "guidance.min_fillet_radius_m: tighter corners keep the linear blend")
       .add(p + "heading_lag_s", &heading_lag_s, "s", 0.0, 60.0,
            "time constant of the heading loop (delays the start of a turn)")
       .add(p + "min_yaw_rate_rad_s", &min_yaw_rate_rad_s, "rad/s", 0.0, 10.0,
@@ -332,8 +334,10 @@ FeasibilityReport check_feasibility(const Mission& m, const FeasibilityParams& p
     // corner, over about the look-ahead Delta.
     const double h =
         paper ? 0.5 * delta_m : std::min({0.5 * p.tangent_blend_m, 0.5 * len[i - 1], 0.5 * len[i]});
-    const double r_blend =
-        !paper && p.corner_model == "fillet" ? h / std::tan(0.5 * a_turn) : 2.0 * h / a_turn;
+    const double r_fillet = h / std::tan(0.5 * a_turn);
+    const double r_blend = !paper && p.corner_model == "fillet" && r_fillet >= p.min_fillet_radius_m
+                               ? r_fillet
+                               : 2.0 * h / a_turn;
     const double r_turn = std::max(r_blend, r_min);
     const double lead = h - v * p.heading_lag_s;
     const double overshoot = r_turn * (1.0 - std::cos(a_turn)) - lead * std::sin(a_turn);

@@ -31,7 +31,8 @@
 //     turns by the corner angle dchi_i linearly over 2 h_i, h_i = min(blend/2, d_{i-1}/2, d_i/2)
 //     (guidance.tangent_blend_m), so the turn it asks has radius R_blend = 2 h_i / |dchi_i| and
 //     yaw rate v_i |dchi_i| / (2 h_i); with guidance.corner_model "fillet" it is the fillet arc's
-//     radius R_blend = h_i / tan(|dchi_i| / 2) (Path::project_filleted), a little smaller. The
+//     radius R_blend = h_i / tan(|dchi_i| / 2) (Path::project_filleted), a little smaller, unless
+//     that is below guidance.min_fillet_radius_m (a hairpin), where guidance keeps the blend. The
 //     vehicle flies R_turn = max(R_blend, R_min(v_i)), starting the turn h_i before the way point
 //     but late by its heading lag v_i tau (tau = heading_lag_s, the heading loop's time constant,
 //     control_presets.hpp: ~0.56 s for the default preset, 1.1 s for trackpilot_start). An arc
@@ -41,7 +42,7 @@
 //     e_i > warn_overshoot_m is a warning, e_i > max_overshoot_m an error. A finely sampled arc
 //     (R_blend = its radius) gives e_i of a few mm. With the default preset (tau 0.6 s), predicted
 //     against simulated (tp-sil, seed 7): 90 deg at 0.1 m/s 0.06 / 0.054 m, 60 deg at 0.2 m/s
-//     0.10 / 0.068 m; 170 deg hairpins are under-predicted at 0.1 m/s (0.14 / 0.27 m: the heading
+//     0.10 / 0.068 m; 170 deg hairpins are under-predicted at 0.1 m/s (0.19 / 0.27 m: the heading
 //     loop saturates) and over-predicted at 0.3 m/s (1.14 / 0.62 m, an error either way).
 //  4. Settling: linearised LOS on a straight segment, de/ds = -e / Delta (Delta = K L, Eq. 11's
 //     look-ahead; tangent law: e' = -v sin(atan(e/Delta))), so the transient of a corner decays
@@ -81,21 +82,23 @@
 namespace tp::guidance {
 
 struct FeasibilityParams {
-  tp::vehicle::VehicleParams vehicle;   ///< declared by the caller (usually "vehicle.")
-  tp::vehicle::SoilParams soil;         ///< declared by the caller (usually "soil.")
-  double gravity_m_s2 = 9.81;           ///< g, for the vehicle's weight (in air, as the test bed)
-  double max_sprocket_rad_s = 10.0;     ///< w_max [rad/s]: control.max_sprocket_rad_s / motor_io
-  double max_slip = 0.9;                ///< highest slip the controller asks [-] (control.max_slip)
-  double max_speed_m_s = 0.0;           ///< operator speed cap [m/s]; 0: the tracks' own v_max
-  double min_speed_m_s = 0.02;          ///< guidance.min_speed_m_s [m/s]
-  double tangent_blend_m = 0.3;         ///< guidance.tangent_blend_m [m]
-  std::string corner_model = "fillet";  ///< guidance.corner_model: "fillet" or "blend"
-  double heading_lag_s = 0.6;           ///< tau: time constant of the heading loop [s]
-  double min_yaw_rate_rad_s = 0.05;     ///< below this steering authority at v: warning [rad/s]
-  double warn_overshoot_m = 0.1;        ///< predicted overshoot / cut above this: warning [m]
-  double max_overshoot_m = 0.3;         ///< predicted overshoot above this: error [m]
-  double min_segment_m = 0.01;          ///< shorter segments: warning [m]
-  double settle_min_turn_deg = 20.0;    ///< corners at least this sharp need to settle [deg]
+  tp::vehicle::VehicleParams vehicle;  ///< declared by the caller (usually "vehicle.")
+  tp::vehicle::SoilParams soil;        ///< declared by the caller (usually "soil.")
+  double gravity_m_s2 = 9.81;          ///< g, for the vehicle's weight (in air, as the test bed)
+  double max_sprocket_rad_s = 10.0;    ///< w_max [rad/s]: control.max_sprocket_rad_s / motor_io
+  double max_slip = 0.9;               ///< highest slip the controller asks [-] (control.max_slip)
+  double max_speed_m_s = 0.0;          ///< operator speed cap [m/s]; 0: the tracks' own v_max
+  double min_speed_m_s = 0.02;         ///< guidance.min_speed_m_s [m/s]
+  double tangent_blend_m = 0.3;        ///< guidance.tangent_blend_m [m]
+  std::string corner_model = "fillet";
+  double min_fillet_radius_m =
+      0.1;  ///< guidance.min_fillet_radius_m [m]  ///< guidance.corner_model: "fillet" or "blend"
+  double heading_lag_s = 0.6;         ///< tau: time constant of the heading loop [s]
+  double min_yaw_rate_rad_s = 0.05;   ///< below this steering authority at v: warning [rad/s]
+  double warn_overshoot_m = 0.1;      ///< predicted overshoot / cut above this: warning [m]
+  double max_overshoot_m = 0.3;       ///< predicted overshoot above this: error [m]
+  double min_segment_m = 0.01;        ///< shorter segments: warning [m]
+  double settle_min_turn_deg = 20.0;  ///< corners at least this sharp need to settle [deg]
   /// The bed (workspace) in the world frame [m]; none when bed_x_max_m <= bed_x_min_m.
   double bed_x_min_m = 0.0;
   double bed_x_max_m = 0.0;

@@ -126,8 +126,8 @@ Path::Corner Path::corner(std::size_t i, double blend_m, double min_radius_m) co
   }
   const double turn = wrap_angle_rad(heading_[i] - heading_[i - 1]);
   c.h_m = std::min({blend_m / 2, len_[i - 1] / 2, len_[i] / 2});
-  // Below 1e-9 rad the radius is beyond any path's size; a reversal (|turn| = pi) has no
-  // tangent arc.
+  // Below 1e-9 rad the radius is beyond any path's size: no corner. A reversal (|turn| = pi) has
+  // no tangent arc; like a corner tighter than min_radius_m it is "sharp" (the linear blend).
   if (!(c.h_m > 0) || std::abs(turn) < 1e-9) {
     return c;
   }

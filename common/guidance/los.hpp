@@ -81,7 +81,7 @@ struct GuidanceParams {
 struct Reference {
   double speed_m_s = 0;           ///< v_d (Eq. 10), >= 0
   double heading_rad = 0;         ///< psi_d, (-pi, pi]
-  double heading_rate_rad_s = 0;  ///< filtered d(psi_d)/dt
+  double heading_rate_rad_s = 0;  ///< desired yaw rate (corner_model: how it is formed)
 };
 
 /// Where the vehicle is relative to the path, for the operator and for logging.

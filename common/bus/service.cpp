@@ -81,6 +81,14 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
     std::cout << params.table();
     return 0;
   }
+  if (spec.run_without_bus) {
+    try {
+      if (const auto rc = spec.run_without_bus()) return *rc;
+    } catch (const std::exception& e) {
+      std::cerr << spec.name << ": error: " << e.what() << "\n";
+      return 1;
+    }
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {

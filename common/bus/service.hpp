@@ -9,6 +9,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,9 @@ struct ServiceSpec {
   std::function<void()> validate;
   /// Extra command-line options of this service (may be empty).
   std::function<void(CLI::App&)> add_options;
+  /// After the parameters are checked, before the bus: work that needs no bus (e.g. checking a
+  /// file) returns the process exit code; std::nullopt goes on to create the bus and run the body.
+  std::function<std::optional<int>()> run_without_bus = nullptr;
 };
 
 /// Parse options, load parameters, create the bus and clock, install signal handlers and run

@@ -31,9 +31,6 @@ int main(int argc, char** argv) {
       [&] {
         params.validate();
         web_params.validate();
-        // validate needs no bus: it ends here, after the parameters, before a participant.
-        if (validate && validate->parsed())
-          std::exit(tp::station::validate_mission_file(mission_file, params, std::cout));
       },
       [&](CLI::App& app) {
         run = app.add_subcommand("run", "upload, arm, start and follow a mission to its end");
@@ -72,6 +69,11 @@ int main(int argc, char** argv) {
           sc->add_flag("--force", force, "send a mission with feasibility errors anyway");
         app.require_subcommand(0, 1);
         for (auto* sc : {run, upload, cmd, monitor, serve}) sc->fallthrough();
+      },
+      // validate needs no bus: it ends after the parameters, before a participant.
+      [&]() -> std::optional<int> {
+        if (!validate || !validate->parsed()) return std::nullopt;
+        return tp::station::validate_mission_file(mission_file, params, std::cout);
       }};
   tp::guidance::Mission mission;
   int rc = 0;

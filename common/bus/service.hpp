@@ -97,6 +97,7 @@ class SampleAge {
   void taken(time::Nanos bus_now, time::Nanos stamp);
   /// +infinity before any sample.
   double age_s(time::Nanos bus_now) const;
+  bool any() const { return stamp_ >= 0; }
 
  private:
   time::Nanos stamp_ = -1;

@@ -138,7 +138,8 @@ GuidanceOutput LosGuidance::compute(double x_m, double y_m, double yaw_rad, doub
   double psi_rad = 0;
   double offset_m = 0;
   double e_m = p.cross_track_m;  // the cross-track error the law steers on
-  double correction_rad = 0;     // "fillet": psi_d minus the path tangent
+  double chi_rad = 0;            // tangent law: the path tangent chi_t
+  double correction_rad = 0;     // tangent law: psi_d minus chi_t
   if (law_ == Law::PaperLos) {
     const double dx = status.los.x_m - x_m;
     const double dy = status.los.y_m - y_m;
@@ -149,7 +150,6 @@ GuidanceOutput LosGuidance::compute(double x_m, double y_m, double yaw_rad, doub
     }
   } else {
     offset_m = params_.ilos_gain * st.y_int;
-    double chi_rad = 0;
     if (fillet_) {
       const FilletProjection f = path_.project_filleted(p, s_m, x_m, y_m, params_.tangent_blend_m,
                                                         params_.min_fillet_radius_m);
@@ -200,7 +200,7 @@ GuidanceOutput LosGuidance::compute(double x_m, double y_m, double yaw_rad, doub
   if (fillet_) {
     // The path turns at kappa ds/dt; ds/dt = U cos(psi - chi_t) for a vehicle at speed U, and
     // none when it faces away (a vehicle pivoting on the spot must not be told to keep turning).
-    const double progress = std::max(0.0, std::cos(yaw_rad - (psi_rad - correction_rad)));
+    const double progress = std::max(0.0, std::cos(yaw_rad - chi_rad));
     const double kappa =
         path_.fillet_curvature_1_m(s_m + speed_m_s * params_.curvature_preview_s,
                                    params_.tangent_blend_m, params_.min_fillet_radius_m);

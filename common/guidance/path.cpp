@@ -158,7 +158,6 @@ FilletProjection Path::project_filleted(const SegmentProjection& p, double s_m, 
   const std::size_t i = nearer_corner(s_m);
   const Corner c = corner(i, blend_m, min_radius_m);
   if (c.sharp) {
-    out.blended = true;
     out.tangent_rad = tangent_heading_rad(s_m, blend_m);
     out.curvature_1_m = fillet_curvature_1_m(s_m, blend_m, min_radius_m);
     return out;

@@ -41,7 +41,6 @@ struct FilletProjection {
   double tangent_rad = 0;    ///< path direction at the nearest point, (-pi, pi]
   double curvature_1_m = 0;  ///< signed curvature there [1/m], positive turning left
   bool on_arc = false;       ///< the nearest point lies on a corner's arc
-  bool blended = false;      ///< the corner is too sharp for its fillet: the linear blend is used
 };
 
 /// The nearest point of the whole polyline.

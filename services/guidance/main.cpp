@@ -105,7 +105,6 @@ class GuidanceNode {
     }
     for (const auto& c : cmd_r_->take()) {
       if (!mine(c.vehicle_id().to_string())) continue;
-      last_link_ = now;
       link_age_.taken(now, now);
       if (c.command() == tp::msg::CMD_HEARTBEAT) continue;
       last_command_id_ = c.command_id();
@@ -125,7 +124,7 @@ class GuidanceNode {
     const bool nav_valid = nav_ok(now);
     const double x = nav_ ? nav_->pose().x_m() : 0, y = nav_ ? nav_->pose().y_m() : 0,
                  yaw = nav_ ? nav_->pose().yaw_rad() : 0;
-    const double link_age = last_link_ < 0 ? 0.0 : link_age_.age_s(now);
+    const double link_age = link_age_.any() ? link_age_.age_s(now) : 0.0;
     const auto out = exec_.step(x, y, yaw, nav_valid, dt > 0 ? dt : 1.0 / p_.rate_hz, link_age);
 
     tp::msg::GuidanceReference ref;
@@ -186,7 +185,7 @@ class GuidanceNode {
   std::uint32_t last_command_id_ = 0;
   bool last_accepted_ = false;
   std::string reason_;
-  tp::time::Nanos last_ = -1, last_link_ = -1;
+  tp::time::Nanos last_ = -1;
 };
 
 }  // namespace

@@ -22,9 +22,16 @@ add_custom_command(
   DEPENDS ${_tp_web_asset_files} ${CMAKE_CURRENT_SOURCE_DIR}/web/embed.cmake
   COMMENT "Embedding the station web page"
   VERBATIM)
-target_sources(tp-station PRIVATE web.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
-target_link_libraries(tp-station PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
-                      Threads::Threads)
+# A library, so that tests start the web server in-process on a private bus
+# (tests/system_web); its DDS-free request and input rules (web/guard.cpp) are a library of their
+# own for the unit tests (tests/unit/station_web).
+add_library(tp_station_web_guard STATIC web/guard.cpp)
+target_include_directories(tp_station_web_guard PUBLIC ${PROJECT_SOURCE_DIR}/services)
+add_library(tp_station_web STATIC web.cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
+target_include_directories(tp_station_web PUBLIC ${PROJECT_SOURCE_DIR}/services)
+target_link_libraries(tp_station_web PUBLIC tp_station_web_guard tp_bus tp_eval
+                      PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(tp-station PRIVATE tp_station_web)
 
 # The terminal monitor's model (no DDS; unit-tested in tests/unit/station_monitor).
 target_sources(tp-station PRIVATE monitor_model.cpp)

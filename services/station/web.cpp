@@ -1,8 +1,10 @@
 #include "station/web.hpp"
 
+#include <CLI/CLI.hpp>
 #include <httplib.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <condition_variable>
@@ -19,12 +21,16 @@
 
 #include "bus/mission_convert.hpp"
 #include "bus/topics.hpp"
+#include "math/angle.hpp"
+#include "station/web/guard.hpp"
 
 namespace tp::station {
 
 namespace msg = tp::msg;
 using json = nlohmann::json;
 using Steady = std::chrono::steady_clock;
+using web::FieldCheck;
+using L = web::FieldLimits;
 
 void WebParams::declare(tp::params::Registry& r, const std::string& p) {
   r.add(p + "bed_length_m", &bed_length_m, "m", 0, 1000,
@@ -46,13 +52,39 @@ void WebParams::declare(tp::params::Registry& r, const std::string& p) {
       .add(p + "page_poll_hz", &page_poll_hz, "Hz", 0.2, 20,
            "how often the web page asks for the state")
       .add(p + "stale_s", &stale_s, "s", 0.2, 600,
-           "wall time without a sample after which the web page shows data as stale");
+           "wall time without a sample after which the web page shows data as stale")
+      .add(p + "auth_file", &auth_file,
+           "credentials for the web page, one per line: 'user:password' (HTTP Basic) or a token "
+           "(Authorization: Bearer TOKEN, or the Basic password with any user); '#' comments; "
+           "mode 600; required when --bind is not a loopback address; empty: none")
+      .add(p + "allowed_hosts", &allowed_hosts,
+           "further names the web page is reached by (Host header, 'name' or 'name:port', "
+           "comma-separated); the bound address, localhost and 127.0.0.1 always are")
+      .add(p + "future_tolerance_s", &future_tolerance_s, "s", 0.1, 3600,
+           "a sample stamped further ahead of the station's clock is rejected and counted")
+      .add(p + "max_request_kib", &max_request_kib, "KiB", 1, 65536,
+           "largest HTTP request body (413 beyond it)")
+      .add(p + "io_timeout_s", &io_timeout_s, "s", 0.5, 60,
+           "HTTP socket read and write timeout");
 }
 
 void WebParams::validate() const {
   tp::params::require((bed_length_m == 0) == (bed_width_m == 0),
                       "station.web: bed_length_m and bed_width_m are both set or both 0 (fit the "
                       "mission)");
+  if (!auth_file.empty()) {
+    try {
+      web::load_auth_file(auth_file);
+    } catch (const std::exception& e) {
+      throw tp::params::ParamError(std::string("station.web.auth_file: ") + e.what());
+    }
+  }
+}
+
+void add_web_options(CLI::App& sub, WebParams& p) {
+  sub.add_option("--auth-file", p.auth_file,
+                 "credentials for the web page (station.web.auth_file): lines 'user:password' "
+                 "(HTTP Basic) or a token (Bearer); mode 600; required off loopback");
 }
 
 namespace {
@@ -64,10 +96,16 @@ const std::map<std::string, std::uint8_t>& command_names() {
   return names;
 }
 
-double wrap(double a) {
-  while (a > M_PI) a -= 2 * M_PI;
-  while (a <= -M_PI) a += 2 * M_PI;
-  return a;
+constexpr std::size_t kMaxPending = 4;      ///< commands and uploads waiting for an answer
+constexpr std::size_t kMaxAnswers = 16;     ///< answers kept for the page
+constexpr std::size_t kMaxServices = 64;    ///< Health keys kept (a forger could make more)
+constexpr std::size_t kMaxMissions = 16;    ///< Mission ids kept
+constexpr std::size_t kMaxErrors = 50000;   ///< error history samples, whatever the parameters
+constexpr std::size_t kMaxLogged = 200;     ///< once-per-reason log lines
+constexpr std::size_t kText = 256;          ///< bytes kept of a string from the bus
+
+std::string text(const std::string& s) {
+  return web::sanitize_text(s, kText);
 }
 
 double wall_age(Steady::time_point t, Steady::time_point now) {
@@ -81,15 +119,22 @@ json num(double v) {
 
 json mission_json(const tp::guidance::Mission& m) {
   json wps = json::array();
-  for (const auto& w : m.waypoints) wps.push_back({w.x_m, w.y_m, w.speed_m_s});
-  json j{{"id", m.id},
-         {"description", m.description},
+  for (const auto& w : m.waypoints) wps.push_back({num(w.x_m), num(w.y_m), num(w.speed_m_s)});
+  json j{{"id", text(m.id)},
+         {"description", web::sanitize_text(m.description, 1024)},
          {"waypoints", wps},
-         {"lookahead_m", m.lookahead_m()},
-         {"vehicle_length_m", m.vehicle_length_m},
-         {"accept_radius_m", m.accept_radius_m}};
-  if (m.start) j["start"] = {m.start->x_m, m.start->y_m, m.start->yaw_rad};
+         {"lookahead_m", num(m.lookahead_m())},
+         {"vehicle_length_m", num(m.vehicle_length_m)},
+         {"accept_radius_m", num(m.accept_radius_m)}};
+  if (m.start) j["start"] = {num(m.start->x_m), num(m.start->y_m), num(m.start->yaw_rad)};
   return j;
+}
+
+/// Desired heading minus the navigation heading, wrapped; NaN when guidance does not steer.
+double heading_error(const std::optional<msg::GuidanceReference>& ref,
+                     const std::optional<msg::NavState>& nav) {
+  if (!ref || !nav || !ref->active()) return std::nan("");
+  return tp::math::wrap_angle_rad(ref->heading_rad() - nav->pose().yaw_rad());
 }
 
 /// A decimated, bounded trail of (x, y) points.
@@ -111,17 +156,88 @@ class Trail {
     while (static_cast<int>(pts_.size()) > p.trail_points) pts_.pop_front();
   }
   void clear() { pts_.clear(); }
-  json to_json() const {
-    json a = json::array();
-    for (const auto& q : pts_)
-      a.push_back({std::round(q[0] * 1e4) / 1e4, std::round(q[1] * 1e4) / 1e4});
-    return a;
-  }
+  std::vector<std::array<double, 2>> copy() const { return {pts_.begin(), pts_.end()}; }
 
  private:
   std::deque<std::array<double, 2>> pts_;
   time::Nanos last_t_ = 0;
 };
+
+json trail_json(const std::vector<std::array<double, 2>>& pts) {
+  json a = json::array();
+  for (const auto& q : pts)
+    a.push_back({std::round(q[0] * 1e4) / 1e4, std::round(q[1] * 1e4) / 1e4});
+  return a;
+}
+
+// --- the checks of every topic the page reads: a sample failing one is rejected and counted --
+std::string check(const msg::NavState& n, time::Nanos now, double future_s) {
+  FieldCheck c;
+  c.stamp(n.hdr().stamp_ns(), now, future_s)
+      .finite("pose.x_m", n.pose().x_m(), L::kCoord_m)
+      .finite("pose.y_m", n.pose().y_m(), L::kCoord_m)
+      .angle("pose.yaw_rad", n.pose().yaw_rad())
+      .finite("speed_m_s", n.speed_m_s(), L::kSpeed_m_s)
+      .finite("yaw_rate_rad_s", n.yaw_rate_rad_s(), L::kRate_rad_s)
+      .finite("slip_left", n.slip_left(), L::kSlip)
+      .finite("slip_right", n.slip_right(), L::kSlip)
+      .finite("since_fix_s", n.since_fix_s(), L::kAge_s);
+  return c.why();
+}
+
+std::string check(const msg::PlantTruth& t, time::Nanos now, double future_s) {
+  FieldCheck c;
+  c.stamp(t.hdr().stamp_ns(), now, future_s)
+      .finite("pose.x_m", t.pose().x_m(), L::kCoord_m)
+      .finite("pose.y_m", t.pose().y_m(), L::kCoord_m)
+      .angle("pose.yaw_rad", t.pose().yaw_rad());
+  return c.why();
+}
+
+std::string check(const msg::GuidanceReference& r, time::Nanos now, double future_s) {
+  FieldCheck c;
+  c.stamp(r.hdr().stamp_ns(), now, future_s)
+      .finite("speed_m_s", r.speed_m_s(), L::kSpeed_m_s)
+      .angle("heading_rad", r.heading_rad())
+      .finite("heading_rate_rad_s", r.heading_rate_rad_s(), L::kRate_rad_s);
+  return c.why();
+}
+
+std::string check(const msg::PathStatus& s, time::Nanos now, double future_s) {
+  FieldCheck c;
+  c.stamp(s.hdr().stamp_ns(), now, future_s)
+      .require(std::string(bus::mission_state_name(s.state())) != "unknown",
+               "unknown state " + std::to_string(s.state()))
+      .within("progress", s.progress(), 0.0, 1.0)
+      .within("remaining_m", s.remaining_m(), 0.0, L::kLength_m)
+      .finite("along_track_m", s.along_track_m(), L::kLength_m)
+      .finite("cross_track_m", s.cross_track_m(), L::kCoord_m)
+      .finite("los_point.x_m", s.los_point().x_m(), L::kCoord_m)
+      .finite("los_point.y_m", s.los_point().y_m(), L::kCoord_m);
+  return c.why();
+}
+
+std::string check(const msg::Health& h, time::Nanos now, double future_s) {
+  FieldCheck c;
+  c.stamp(h.hdr().stamp_ns(), now, future_s)
+      .require(std::string(bus::health_name(h.state())) != "unknown",
+               "unknown health state " + std::to_string(h.state()))
+      .require(!text(h.service().to_string()).empty(), "empty service name");
+  return c.why();
+}
+
+std::string check(const msg::Mission& m, time::Nanos now, double future_s) {
+  FieldCheck c;
+  c.stamp(m.hdr().stamp_ns(), now, future_s)
+      .require(!text(m.mission_id().to_string()).empty(), "empty mission_id");
+  for (const auto& w : m.waypoints()) {
+    c.finite("waypoint x_m", w.x_m(), L::kCoord_m)
+        .finite("waypoint y_m", w.y_m(), L::kCoord_m)
+        .finite("waypoint speed_m_s", w.speed_m_s(), L::kSpeed_m_s);
+    if (!c.ok()) break;
+  }
+  return c.why();
+}
 
 }  // namespace
 
@@ -129,7 +245,11 @@ struct WebServer::Impl {
   bus::ServiceContext& ctx;
   StationParams sp;
   WebParams wp;
+  web::AuthConfig auth;
+  std::unique_ptr<web::RequestGuard> guard;  ///< set by start() before the HTTP thread runs
 
+  // Writers are used by the HTTP workers and the bus thread: under `pub_m`, never under `m`.
+  std::mutex pub_m;
   std::unique_ptr<bus::Writer<msg::MissionCommand>> cmd_w;
   std::unique_ptr<bus::Writer<msg::Mission>> mission_w;
   std::unique_ptr<bus::Reader<msg::PathStatus>> status_r;
@@ -139,9 +259,33 @@ struct WebServer::Impl {
   std::unique_ptr<bus::Reader<msg::PlantTruth>> truth_r;
   std::unique_ptr<bus::Reader<msg::Mission>> mission_r;
 
+  using MissionPtr = std::shared_ptr<const tp::guidance::Mission>;
+  struct HealthSeen {
+    msg::Health h;
+    Steady::time_point wall;
+  };
+  struct BusMission {
+    MissionPtr m;
+    std::string error;  ///< why it does not parse (guidance rejects it too)
+    std::uint64_t order = 0;
+  };
+  struct Rejects {
+    std::uint64_t count = 0, other_vehicle = 0;
+    std::string reason;  ///< of the last one
+  };
+  /// A command or upload sent, waiting for the vehicle's answer.
+  struct Pending {
+    std::string name;           ///< "arm", ..., "upload"
+    std::uint32_t command_id;   ///< 0 for an upload
+    std::string mission_id;     ///< upload: the mission sent
+    std::uint64_t after_gen;    ///< upload: count statuses from this generation on
+    std::uint64_t seq;          ///< numbers the answer for the page
+    Steady::time_point deadline;
+  };
+
   // Everything below is shared by the HTTP threads and the bus thread: under `m`.
   std::mutex m;
-  std::condition_variable changed;  ///< a PathStatus arrived, or stopping
+  std::condition_variable changed;  ///< stopping
   std::uint64_t status_gen = 0;
   std::optional<msg::NavState> nav;
   Steady::time_point nav_wall;
@@ -150,25 +294,18 @@ struct WebServer::Impl {
   std::optional<msg::GuidanceReference> ref;
   std::optional<msg::PathStatus> status;
   Steady::time_point status_wall;
-  struct HealthSeen {
-    msg::Health h;
-    Steady::time_point wall;
-  };
-  std::map<std::string, HealthSeen> health;
-  struct BusMission {
-    std::optional<tp::guidance::Mission> m;
-    std::string error;  ///< why it does not parse (guidance rejects it too)
-    std::uint64_t order = 0;
-  };
+  std::map<std::string, HealthSeen> health;  ///< by sanitised service name
   std::map<std::string, BusMission> bus_missions;
   std::uint64_t mission_order = 0;
-  std::optional<tp::guidance::Mission> file_mission;
+  MissionPtr file_mission;
   Trail trail, truth_trail;
   std::deque<std::array<double, 3>> errors;  ///< bus time [s], cross-track [m], heading [rad]
-  std::set<std::uint32_t> pending;
-  std::map<std::uint32_t, msg::PathStatus> answers;
-  json last_answer;              ///< the last command's answer as the page shows it
-  std::uint64_t answer_seq = 0;  ///< numbers the answers, so a page never shows an older one
+  std::map<std::string, Rejects> rejected;   ///< by topic name
+  std::map<std::string, std::uint64_t> refused_requests;  ///< by refusal reason
+  std::vector<Pending> pending;
+  std::deque<json> answers;      ///< the newest answers, oldest first
+  json last_answer;              ///< the answer with the highest seq
+  std::uint64_t answer_seq = 0;  ///< numbers the requests, so a page never shows an older answer
   std::uint32_t next_command_id =
       static_cast<std::uint32_t>(
           (std::chrono::system_clock::now().time_since_epoch().count() ^ (::getpid() << 16)) &
@@ -177,11 +314,15 @@ struct WebServer::Impl {
   time::Nanos last_heartbeat = -1;
   bool stopping = false;
 
+  std::mutex log_m;
+  std::set<std::string> logged;
+
   httplib::Server svr;
   std::thread http_thread, bus_thread;
   bool started = false;
 
   Impl(bus::ServiceContext& c, const StationParams& s, const WebParams& w) : ctx(c), sp(s), wp(w) {
+    if (!wp.auth_file.empty()) auth = web::load_auth_file(wp.auth_file);
     auto& b = ctx.bus;
     cmd_w = b.writer<msg::MissionCommand>(bus::topic::kMissionCommand, bus::qos::kCommands);
     mission_w = b.writer<msg::Mission>(bus::topic::kMission, bus::qos::kMission);
@@ -192,19 +333,30 @@ struct WebServer::Impl {
         b.reader<msg::GuidanceReference>(bus::topic::kGuidanceReference, bus::qos::kState, false);
     truth_r = b.reader<msg::PlantTruth>(bus::topic::kPlantTruth, bus::qos::kState, false);
     mission_r = b.reader<msg::Mission>(bus::topic::kMission, bus::qos::kMission, false);
+    for (const char* t : {bus::topic::kNavState, bus::topic::kPlantTruth,
+                          bus::topic::kGuidanceReference, bus::topic::kPathStatus,
+                          bus::topic::kHealth, bus::topic::kMission})
+      rejected[t];
   }
 
   bool mine(const std::string& vehicle_id) const { return vehicle_id == ctx.bus.vehicle_id(); }
 
-  /// Sends a command (id 0: heartbeat) under `m`; returns its id.
-  std::uint32_t send_locked(std::uint8_t command) {
+  /// Prints `line` the first time `key` comes up (a flood of forged samples or refused requests
+  /// must not flood the log; the counts are in /api/state).
+  void log_once(const std::string& key, const std::string& line) {
+    std::lock_guard<std::mutex> lk(log_m);
+    if (logged.size() >= kMaxLogged || !logged.insert(key).second) return;
+    std::cerr << "station: web: " << line << std::endl;
+  }
+
+  /// Publishes a command (id 0: heartbeat); not under `m`.
+  bool publish_command(std::uint8_t command, std::uint32_t id) {
     msg::MissionCommand c;
     c.command(command);
     c.mission_id("");
-    const std::uint32_t id = command == msg::CMD_HEARTBEAT ? 0 : next_command_id++;
     c.command_id(id);
-    cmd_w->publish(c, std::max<time::Nanos>(ctx.clock.now(), 0));
-    return id;
+    std::lock_guard<std::mutex> lk(pub_m);
+    return cmd_w->publish(c, std::max<time::Nanos>(ctx.clock.now(), 0));
   }
 
   // --- bus thread ---------------------------------------------------------------------------
@@ -218,6 +370,23 @@ struct WebServer::Impl {
     }
   }
 
+  /// Under `m`: counts a sample of `topic` that failed a check (or belongs to another vehicle,
+  /// `why` empty).
+  bool admit(const char* topic, const std::string& vehicle_id, const std::string& why) {
+    Rejects& r = rejected[topic];
+    if (!mine(vehicle_id)) {
+      ++r.other_vehicle;
+      return false;
+    }
+    if (why.empty()) return true;
+    ++r.count;
+    r.reason = why;
+    log_once(std::string("topic:") + topic + ":" + why,
+             std::string("rejected a ") + topic + " sample: " + why +
+                 " (counted in /api/state \"rejected\"; logged once per reason)");
+    return false;
+  }
+
   void poll() {
     const auto wall = Steady::now();
     auto navs = nav_r->take();
@@ -226,58 +395,114 @@ struct WebServer::Impl {
     auto statuses = status_r->take();
     auto healths = health_r->take();
     auto missions = mission_r->take();
-    std::lock_guard<std::mutex> lk(m);
-    for (auto& n : navs) {
-      if (!mine(n.vehicle_id().to_string())) continue;
-      nav = n;
-      nav_wall = wall;
-      trail.add(n.pose().x_m(), n.pose().y_m(), n.hdr().stamp_ns(), wp);
-    }
-    for (auto& t : truths) {
-      if (!mine(t.vehicle_id().to_string())) continue;
-      truth = t;
-      truth_wall = wall;
-      truth_trail.add(t.pose().x_m(), t.pose().y_m(), t.hdr().stamp_ns(), wp);
-    }
-    for (auto& r : refs) {
-      if (mine(r.vehicle_id().to_string())) ref = r;
-    }
-    for (auto& h : healths) {
-      if (mine(h.vehicle_id().to_string())) health[h.service().to_string()] = {h, wall};
-    }
-    for (auto& mm : missions) {
-      if (!mine(mm.vehicle_id().to_string())) continue;
-      BusMission bm;
-      bm.order = ++mission_order;
-      try {
-        bm.m = bus::from_msg(mm);
-      } catch (const std::exception& e) {
-        bm.error = e.what();
-      }
-      bus_missions[mm.mission_id().to_string()] = std::move(bm);
-    }
-    for (auto& s : statuses) {
-      if (!mine(s.vehicle_id().to_string())) continue;
-      on_status(s);
-      status = s;
-      status_wall = wall;
-      ++status_gen;
-    }
-    if (!statuses.empty()) changed.notify_all();
-    // Heartbeats keep the vehicle's link-loss policy satisfied while this station runs.
     const time::Nanos now = ctx.clock.now();
-    if (now >= 0 && (last_heartbeat < 0 || now < last_heartbeat ||
-                     now - last_heartbeat >= time::from_seconds(sp.heartbeat_period_s))) {
-      send_locked(msg::CMD_HEARTBEAT);
-      last_heartbeat = now;
+    const double fut = wp.future_tolerance_s;
+    // Parsing a mission (up to 10,000 way points) happens before the lock.
+    std::vector<std::pair<std::string, BusMission>> parsed;
+    std::vector<std::pair<std::string, std::string>> mission_checks;  // vehicle, why
+    for (auto& mm : missions) {
+      mission_checks.emplace_back(mm.vehicle_id().to_string(), check(mm, now, fut));
+      BusMission bm;
+      if (mine(mm.vehicle_id().to_string()) && mission_checks.back().second.empty()) {
+        try {
+          bm.m = std::make_shared<const tp::guidance::Mission>(bus::from_msg(mm));
+        } catch (const std::exception& e) {
+          bm.error = text(e.what());
+        }
+      }
+      parsed.emplace_back(text(mm.mission_id().to_string()), std::move(bm));
     }
+    bool heartbeat = false;
+    {
+      std::lock_guard<std::mutex> lk(m);
+      for (auto& n : navs) {
+        if (!admit(bus::topic::kNavState, n.vehicle_id().to_string(), check(n, now, fut)))
+          continue;
+        nav = n;
+        nav_wall = wall;
+        trail.add(n.pose().x_m(), n.pose().y_m(), n.hdr().stamp_ns(), wp);
+      }
+      for (auto& t : truths) {
+        if (!admit(bus::topic::kPlantTruth, t.vehicle_id().to_string(), check(t, now, fut)))
+          continue;
+        truth = t;
+        truth_wall = wall;
+        truth_trail.add(t.pose().x_m(), t.pose().y_m(), t.hdr().stamp_ns(), wp);
+      }
+      for (auto& r : refs) {
+        if (admit(bus::topic::kGuidanceReference, r.vehicle_id().to_string(), check(r, now, fut)))
+          ref = r;
+      }
+      for (auto& h : healths) {
+        if (!admit(bus::topic::kHealth, h.vehicle_id().to_string(), check(h, now, fut))) continue;
+        const std::string name = text(h.service().to_string());
+        if (!health.count(name) && health.size() >= kMaxServices) {
+          admit(bus::topic::kHealth, h.vehicle_id().to_string(),
+                "more than " + std::to_string(kMaxServices) + " services");
+          continue;
+        }
+        health[name] = {h, wall};
+      }
+      for (std::size_t i = 0; i < parsed.size(); ++i) {
+        if (!admit(bus::topic::kMission, mission_checks[i].first, mission_checks[i].second))
+          continue;
+        parsed[i].second.order = ++mission_order;
+        bus_missions[parsed[i].first] = std::move(parsed[i].second);
+        while (bus_missions.size() > kMaxMissions) {
+          auto oldest = bus_missions.begin();
+          for (auto it = bus_missions.begin(); it != bus_missions.end(); ++it)
+            if (it->second.order < oldest->second.order) oldest = it;
+          bus_missions.erase(oldest);
+        }
+      }
+      for (auto& s : statuses) {
+        if (!admit(bus::topic::kPathStatus, s.vehicle_id().to_string(), check(s, now, fut)))
+          continue;
+        on_status(s);
+        status = s;
+        status_wall = wall;
+        ++status_gen;
+        resolve_uploads();
+      }
+      expire_pending(wall);
+      // Heartbeats keep the vehicle's link-loss policy satisfied while this station runs.
+      if (now >= 0 && (last_heartbeat < 0 || now < last_heartbeat ||
+                       now - last_heartbeat >= time::from_seconds(sp.heartbeat_period_s))) {
+        heartbeat = true;
+        last_heartbeat = now;
+      }
+    }
+    if (heartbeat) publish_command(msg::CMD_HEARTBEAT, 0);
+  }
+
+  /// Under `m`: the answer to a pending request; keeps it for the page and logs it.
+  void answer(const Pending& p, json a) {
+    a["command"] = p.name;
+    a["seq"] = p.seq;
+    if (p.command_id != 0) a["id"] = p.command_id;
+    std::cerr << "station: web " << p.name << " "
+              << (a.value("accepted", false)
+                      ? std::string("accepted")
+                      : "refused: " + a.value("reason", a.value("error", std::string())))
+              << (a.contains("state") ? " (state " + a["state"].get<std::string>() + ")" : "")
+              << "\n";
+    answers.push_back(a);
+    while (answers.size() > kMaxAnswers) answers.pop_front();
+    if (last_answer.is_null() || last_answer.value("seq", std::uint64_t{0}) < p.seq)
+      last_answer = std::move(a);
   }
 
   void on_status(const msg::PathStatus& s) {
     const std::uint32_t id = s.last_command_id();
-    if (pending.count(id)) {
-      answers[id] = s;
-      pending.erase(id);
+    for (auto it = pending.begin(); it != pending.end();) {
+      if (it->command_id != 0 && it->command_id == id) {
+        answer(*it, {{"accepted", s.last_command_accepted()},
+                     {"state", bus::mission_state_name(s.state())},
+                     {"reason", text(s.reason().to_string())}});
+        it = pending.erase(it);
+      } else {
+        ++it;
+      }
     }
     const auto prev = status ? status->state() : msg::MS_IDLE;
     const auto st = s.state();
@@ -291,23 +516,81 @@ struct WebServer::Impl {
     const double t = time::to_seconds(s.hdr().stamp_ns());
     if (!errors.empty() && t < errors.back()[0]) errors.clear();
     if (!errors.empty() && t - errors.back()[0] < wp.history_period_s) return;
-    errors.push_back({t, s.cross_track_m(), heading_error()});
-    while (errors.size() > 1 && errors.back()[0] - errors.front()[0] > wp.history_s)
+    errors.push_back({t, s.cross_track_m(), heading_error(ref, nav)});
+    while (errors.size() > 1 &&
+           (errors.back()[0] - errors.front()[0] > wp.history_s || errors.size() > kMaxErrors))
       errors.pop_front();
   }
 
-  /// Desired heading (GuidanceReference) minus the navigation heading; NaN when guidance does
-  /// not steer.
-  double heading_error() const {
-    if (!ref || !nav || !ref->active()) return std::nan("");
-    return wrap(ref->heading_rad() - nav->pose().yaw_rad());
+  /// Under `m`, after a status: an upload is answered once guidance, in a step after the
+  /// mission reached it, reports it loaded or rejected.
+  void resolve_uploads() {
+    for (auto it = pending.begin(); it != pending.end();) {
+      if (it->command_id != 0 || !status || status_gen < it->after_gen) {
+        ++it;
+        continue;
+      }
+      const std::string reason = status->reason().to_string();
+      const bool loaded =
+          status->mission_id().to_string() == it->mission_id && status->state() == msg::MS_LOADED;
+      const bool refused =
+          reason.find("mission '" + it->mission_id + "' rejected") != std::string::npos;
+      if (!loaded && !refused) {
+        ++it;
+        continue;
+      }
+      answer(*it, {{"accepted", loaded},
+                   {"state", bus::mission_state_name(status->state())},
+                   {"reason", loaded ? "" : text(reason)}});
+      it = pending.erase(it);
+    }
+  }
+
+  void expire_pending(Steady::time_point wall) {
+    for (auto it = pending.begin(); it != pending.end();) {
+      if (wall < it->deadline) {
+        ++it;
+        continue;
+      }
+      std::ostringstream why;
+      if (it->command_id == 0)
+        why << "guidance did not confirm mission '" << text(it->mission_id) << "' within "
+            << sp.answer_timeout_s << " s";
+      else
+        why << "no answer to '" << it->name << "' within " << sp.answer_timeout_s << " s";
+      answer(*it, {{"accepted", false}, {"error", why.str()}});
+      it = pending.erase(it);
+    }
   }
 
   // --- HTTP side ----------------------------------------------------------------------------
-  /// The mission the page draws: the one the vehicle has loaded, else the newest on the bus,
-  /// else the --mission file.
-  json mission_view() const {
-    const std::string loaded = status ? status->mission_id().to_string() : "";
+  /// What /api/state shows, copied under `m` (a few copies and pointer copies), so the JSON is
+  /// built without the lock.
+  struct Snapshot {
+    Steady::time_point wall;
+    time::Nanos now = -1;
+    std::optional<msg::NavState> nav;
+    Steady::time_point nav_wall;
+    std::optional<msg::PlantTruth> truth;
+    Steady::time_point truth_wall;
+    std::optional<msg::GuidanceReference> ref;
+    std::optional<msg::PathStatus> status;
+    Steady::time_point status_wall;
+    std::vector<std::pair<std::string, HealthSeen>> health;
+    MissionPtr mission;
+    std::string mission_source;
+    std::vector<std::array<double, 2>> trail, truth_trail;
+    std::vector<std::array<double, 3>> errors;
+    std::map<std::string, Rejects> rejected;
+    std::map<std::string, std::uint64_t> refused_requests;
+    json last_answer, answers;
+    bool can_upload = false;
+  };
+
+  /// Under `m`. The mission the page draws: the one the vehicle has loaded, else the newest on
+  /// the bus, else the --mission file.
+  void pick_mission(Snapshot& s) const {
+    const std::string loaded = status ? text(status->mission_id().to_string()) : "";
     const BusMission* pick = nullptr;
     if (auto it = bus_missions.find(loaded); !loaded.empty() && it != bus_missions.end())
       pick = &it->second;
@@ -316,212 +599,309 @@ struct WebServer::Impl {
         if (bm.m && (!pick || bm.order > pick->order)) pick = &bm;
     }
     if (pick && pick->m) {
-      json j = mission_json(*pick->m);
-      j["source"] = "bus";
-      j["loaded"] = pick->m->id == loaded;
-      return j;
+      s.mission = pick->m;
+      s.mission_source = "bus";
+    } else if (file_mission) {
+      s.mission = file_mission;
+      s.mission_source = "file";
     }
-    if (file_mission) {
-      json j = mission_json(*file_mission);
-      j["source"] = "file";
-      j["loaded"] = file_mission->id == loaded;
-      return j;
-    }
-    return nullptr;
+  }
+
+  Snapshot snapshot() {
+    Snapshot s;
+    std::lock_guard<std::mutex> lk(m);
+    s.wall = Steady::now();
+    s.now = ctx.clock.now();
+    s.nav = nav;
+    s.nav_wall = nav_wall;
+    s.truth = truth;
+    s.truth_wall = truth_wall;
+    s.ref = ref;
+    s.status = status;
+    s.status_wall = status_wall;
+    s.health.assign(health.begin(), health.end());
+    pick_mission(s);
+    s.trail = trail.copy();
+    s.truth_trail = truth_trail.copy();
+    s.errors.assign(errors.begin(), errors.end());
+    s.rejected = rejected;
+    s.refused_requests = refused_requests;
+    s.last_answer = last_answer;
+    s.answers = json(answers);
+    s.can_upload = file_mission != nullptr;
+    return s;
   }
 
   json state_json() {
-    std::lock_guard<std::mutex> lk(m);
-    const auto wall = Steady::now();
-    const time::Nanos now = ctx.clock.now();
+    const Snapshot s = snapshot();
+    const auto wall = s.wall;
     json j;
-    j["vehicle_id"] = ctx.bus.vehicle_id();
+    j["vehicle_id"] = text(ctx.bus.vehicle_id());
     j["domain"] = ctx.bus.domain_id();
-    j["bus_time_s"] = now >= 0 ? json(time::to_seconds(now)) : json(nullptr);
+    j["bus_time_s"] = s.now >= 0 ? json(time::to_seconds(s.now)) : json(nullptr);
     j["poll_ms"] = static_cast<int>(1000.0 / wp.page_poll_hz);
     j["stale_s"] = wp.stale_s;
-    j["mission"] = mission_view();
+    if (s.mission) {
+      j["mission"] = mission_json(*s.mission);
+      j["mission"]["source"] = s.mission_source;
+      j["mission"]["loaded"] =
+          s.status && text(s.status->mission_id().to_string()) == text(s.mission->id);
+    } else {
+      j["mission"] = nullptr;
+    }
     if (wp.bed_length_m > 0) {
       j["bed"] = {{"length_m", wp.bed_length_m}, {"width_m", wp.bed_width_m}, {"source", "config"}};
     } else {
       j["bed"] = {{"source", "mission"}};  // the page fits the mission's extent
     }
-    if (nav) {
-      const auto& p = nav->pose();
+    if (s.nav) {
+      const auto& p = s.nav->pose();
       j["nav"] = {{"x_m", num(p.x_m())},
                   {"y_m", num(p.y_m())},
-                  {"yaw_rad", num(p.yaw_rad())},
-                  {"speed_m_s", num(nav->speed_m_s())},
-                  {"yaw_rate_rad_s", num(nav->yaw_rate_rad_s())},
-                  {"slip_left", num(nav->slip_left())},
-                  {"slip_right", num(nav->slip_right())},
-                  {"since_fix_s", num(nav->since_fix_s())},
-                  {"valid", nav->valid()},
-                  {"stamp_s", time::to_seconds(nav->hdr().stamp_ns())},
-                  {"wall_age_s", wall_age(nav_wall, wall)}};
+                  {"yaw_rad", num(tp::math::wrap_angle_rad(p.yaw_rad()))},
+                  {"speed_m_s", num(s.nav->speed_m_s())},
+                  {"yaw_rate_rad_s", num(s.nav->yaw_rate_rad_s())},
+                  {"slip_left", num(s.nav->slip_left())},
+                  {"slip_right", num(s.nav->slip_right())},
+                  {"since_fix_s", num(s.nav->since_fix_s())},
+                  {"valid", s.nav->valid()},
+                  {"stamp_s", time::to_seconds(s.nav->hdr().stamp_ns())},
+                  {"wall_age_s", wall_age(s.nav_wall, wall)}};
     } else {
       j["nav"] = nullptr;
     }
-    if (truth) {
-      const auto& p = truth->pose();
+    if (s.truth) {
+      const auto& p = s.truth->pose();
       j["truth"] = {{"x_m", num(p.x_m())},
                     {"y_m", num(p.y_m())},
-                    {"yaw_rad", num(p.yaw_rad())},
-                    {"stamp_s", time::to_seconds(truth->hdr().stamp_ns())},
-                    {"wall_age_s", wall_age(truth_wall, wall)}};
+                    {"yaw_rad", num(tp::math::wrap_angle_rad(p.yaw_rad()))},
+                    {"stamp_s", time::to_seconds(s.truth->hdr().stamp_ns())},
+                    {"wall_age_s", wall_age(s.truth_wall, wall)}};
     } else {
       j["truth"] = nullptr;
     }
-    if (status) {
-      const auto& s = *status;
+    if (s.status) {
+      const auto& st = *s.status;
       json eta = nullptr;
-      if (s.state() == msg::MS_RUNNING) {
-        double v = ref && ref->active() ? ref->speed_m_s() : 0.0;
-        if (v < 1e-3 && nav) v = std::abs(nav->speed_m_s());
-        if (v > 1e-3) eta = s.remaining_m() / v;
+      if (st.state() == msg::MS_RUNNING) {
+        double v = s.ref && s.ref->active() ? s.ref->speed_m_s() : 0.0;
+        if (v < 1e-3 && s.nav) v = std::abs(s.nav->speed_m_s());
+        if (v > 1e-3) eta = num(st.remaining_m() / v);
       }
-      j["status"] = {{"mission_id", s.mission_id().to_string()},
-                     {"state", bus::mission_state_name(s.state())},
-                     {"state_code", s.state()},
-                     {"segment", s.segment()},
-                     {"progress", num(s.progress())},
-                     {"remaining_m", num(s.remaining_m())},
-                     {"along_track_m", num(s.along_track_m())},
-                     {"cross_track_m", num(s.cross_track_m())},
-                     {"heading_error_rad", num(heading_error())},
-                     {"los", {num(s.los_point().x_m()), num(s.los_point().y_m())}},
+      j["status"] = {{"mission_id", text(st.mission_id().to_string())},
+                     {"state", bus::mission_state_name(st.state())},
+                     {"state_code", st.state()},
+                     {"segment", st.segment()},
+                     {"progress", num(st.progress())},
+                     {"remaining_m", num(st.remaining_m())},
+                     {"along_track_m", num(st.along_track_m())},
+                     {"cross_track_m", num(st.cross_track_m())},
+                     {"heading_error_rad", num(heading_error(s.ref, s.nav))},
+                     {"los", {num(st.los_point().x_m()), num(st.los_point().y_m())}},
                      {"eta_s", eta},
-                     {"last_command_id", s.last_command_id()},
-                     {"last_command_accepted", s.last_command_accepted()},
-                     {"reason", s.reason().to_string()},
-                     {"stamp_s", time::to_seconds(s.hdr().stamp_ns())},
-                     {"wall_age_s", wall_age(status_wall, wall)}};
-      j["link"] = {{"ok", wall_age(status_wall, wall) <= sp.link_timeout_s},
-                   {"silent_s", wall_age(status_wall, wall)}};
+                     {"last_command_id", st.last_command_id()},
+                     {"last_command_accepted", st.last_command_accepted()},
+                     {"reason", text(st.reason().to_string())},
+                     {"stamp_s", time::to_seconds(st.hdr().stamp_ns())},
+                     {"wall_age_s", wall_age(s.status_wall, wall)}};
+      j["link"] = {{"ok", wall_age(s.status_wall, wall) <= sp.link_timeout_s},
+                   {"silent_s", wall_age(s.status_wall, wall)}};
     } else {
       j["status"] = nullptr;
       j["link"] = {{"ok", false}, {"silent_s", nullptr}};
     }
     json hl = json::array();
-    for (const auto& [name, hs] : health) {
+    for (const auto& [name, hs] : s.health) {
       hl.push_back({{"service", name},
                     {"state", bus::health_name(hs.h.state())},
-                    {"error", hs.h.last_error().to_string()},
+                    {"error", text(hs.h.last_error().to_string())},
                     {"steps", hs.h.steps()},
                     {"stamp_s", time::to_seconds(hs.h.hdr().stamp_ns())},
                     {"wall_age_s", wall_age(hs.wall, wall)},
                     {"stale", wall_age(hs.wall, wall) > wp.stale_s}});
     }
     j["health"] = hl;
-    j["trail"] = trail.to_json();
-    j["truth_trail"] = truth_trail.to_json();
+    j["trail"] = trail_json(s.trail);
+    j["truth_trail"] = trail_json(s.truth_trail);
     json e = json::array();
-    for (const auto& q : errors) e.push_back({q[0], num(q[1]), num(q[2])});
+    for (const auto& q : s.errors) e.push_back({q[0], num(q[1]), num(q[2])});
     j["errors"] = e;
-    j["last_answer"] = last_answer;
+    json rej = json::object();
+    for (const auto& [topic, r] : s.rejected)
+      rej[topic] = {{"count", r.count}, {"reason", r.reason}, {"other_vehicle", r.other_vehicle}};
+    j["rejected"] = rej;
+    j["refused_requests"] = s.refused_requests;
+    j["last_answer"] = s.last_answer;
+    j["answers"] = s.answers;
     j["commands"] = {"arm", "start", "pause", "resume", "abort", "disarm"};
-    j["can_upload"] = file_mission.has_value();
+    j["can_upload"] = s.can_upload;
     return j;
   }
 
   static void reply(httplib::Response& res, int code, const json& body) {
     res.status = code;
     res.set_header("Cache-Control", "no-store");
-    res.set_content(body.dump(), "application/json");
+    // Every string in it is sanitised already; replace, so that a dump can never throw.
+    res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace),
+                    "application/json");
   }
 
-  void handle_command(const std::string& name, httplib::Response& res) {
-    const auto it = command_names().find(name);
+  static std::optional<std::string> header(const httplib::Request& req, const char* name) {
+    if (!req.has_header(name)) return std::nullopt;
+    return req.get_header_value(name);
+  }
+
+  /// The guard's verdict on `req`; a refusal is answered, counted and logged once per reason.
+  bool refused(const httplib::Request& req, httplib::Response& res) {
+    web::RequestView v;
+    v.method = req.method;
+    v.host = header(req, "Host");
+    v.origin = header(req, "Origin");
+    v.sec_fetch_site = header(req, "Sec-Fetch-Site");
+    v.authorization = header(req, "Authorization");
+    v.token = header(req, "X-TP-Token");
+    v.content_type = header(req, "Content-Type");
+    const auto no = guard->check(v);
+    if (!no) return false;
+    {
+      std::lock_guard<std::mutex> lk(m);
+      ++refused_requests[no->reason];
+    }
+    log_once("request:" + no->reason,
+             "refused " + req.method + " " + web::sanitize_text(req.path, 100) + " from " +
+                 req.remote_addr + ": " + no->message +
+                 " (counted in /api/state \"refused_requests\"; logged once per reason)");
+    if (no->status == 401)
+      res.set_header("WWW-Authenticate", "Basic realm=\"trackpilot station\", charset=\"UTF-8\"");
+    reply(res, no->status, {{"accepted", false}, {"error", no->message}, {"reason", no->reason}});
+    return true;
+  }
+
+  /// Under `m`: room for one more request waiting for the vehicle?
+  std::optional<json> busy_locked(const std::string& name) const {
+    if (pending.size() < kMaxPending) return std::nullopt;
+    return json{{"accepted", false},
+                {"command", name},
+                {"error", std::to_string(pending.size()) +
+                              " requests are waiting for the vehicle's answer; try again"}};
+  }
+
+  void handle_command(const std::string& raw_name, httplib::Response& res) {
+    const std::string name = web::sanitize_text(raw_name, 64);
+    const auto it = command_names().find(raw_name);
     if (it == command_names().end()) {
       std::string known;
       for (const auto& [n, c] : command_names()) known += (known.empty() ? "" : "|") + n;
       reply(res, 400,
             {{"accepted", false},
              {"command", name},
-             {"error", "unknown command '" + name.substr(0, 64) + "' (one of " + known + ")"}});
+             {"error", "unknown command '" + name + "' (one of " + known + ")"}});
       return;
     }
-    if (!cmd_w->wait_matched(1, std::chrono::seconds(2))) {
+    if (cmd_w->matched() < 1) {
       reply(res, 503,
             {{"accepted", false},
              {"command", name},
              {"error", "no guidance on domain " + std::to_string(ctx.bus.domain_id()) +
-                           " for vehicle '" + ctx.bus.vehicle_id() + "'"}});
+                           " for vehicle '" + text(ctx.bus.vehicle_id()) + "'"}});
       return;
     }
-    std::unique_lock<std::mutex> lk(m);
-    const std::uint32_t id = send_locked(it->second);
-    pending.insert(id);
-    const bool got = changed.wait_for(lk, std::chrono::duration<double>(sp.answer_timeout_s),
-                                      [&] { return stopping || answers.count(id) != 0; });
-    pending.erase(id);
-    if (!got || !answers.count(id)) {
-      std::ostringstream why;
-      why << "no answer to '" << name << "' within " << sp.answer_timeout_s << " s";
-      last_answer = {{"command", name}, {"id", id}, {"accepted", false}, {"error", why.str()}};
-      last_answer["seq"] = ++answer_seq;
-      reply(res, 504, last_answer);
+    Pending p{name, 0, "", 0, 0, {}};
+    {
+      std::lock_guard<std::mutex> lk(m);
+      if (auto busy = busy_locked(name)) return reply(res, 429, *busy);
+      if (next_command_id == 0) next_command_id = 1;  // 0 is the heartbeat's
+      p.command_id = next_command_id++;
+      p.seq = ++answer_seq;
+      p.deadline = Steady::now() + std::chrono::duration_cast<Steady::duration>(
+                                       std::chrono::duration<double>(sp.answer_timeout_s));
+      pending.push_back(p);
+    }
+    if (!publish_command(it->second, p.command_id)) {
+      std::lock_guard<std::mutex> lk(m);
+      pending.erase(std::remove_if(pending.begin(), pending.end(),
+                                   [&](const Pending& q) { return q.seq == p.seq; }),
+                    pending.end());
+      reply(res, 503, {{"accepted", false}, {"command", name}, {"error", "DDS write failed"}});
       return;
     }
-    const msg::PathStatus s = answers[id];
-    answers.erase(id);
-    last_answer = {{"command", name},
-                   {"id", id},
-                   {"accepted", s.last_command_accepted()},
-                   {"state", bus::mission_state_name(s.state())},
-                   {"reason", s.reason().to_string()}};
-    std::cerr << "station: web " << name << " "
-              << (s.last_command_accepted() ? "accepted" : "refused: " + s.reason().to_string())
-              << " (state " << bus::mission_state_name(s.state()) << ")\n";
-    last_answer["seq"] = ++answer_seq;
-    reply(res, 200, last_answer);
+    reply(res, 202, {{"command", name}, {"id", p.command_id}, {"seq", p.seq}, {"pending", true}});
   }
 
   void handle_upload(httplib::Response& res) {
-    std::unique_lock<std::mutex> lk(m);
-    if (!file_mission) {
+    MissionPtr mission;
+    {
+      std::lock_guard<std::mutex> lk(m);
+      mission = file_mission;
+    }
+    if (!mission) {
       reply(res, 404, {{"error", "no mission file given (tp-station serve --mission FILE)"}});
       return;
     }
-    const tp::guidance::Mission mission = *file_mission;
-    lk.unlock();
-    if (!mission_w->wait_matched(1, std::chrono::seconds(2))) {
+    if (mission_w->matched() < 1) {
       reply(res, 503, {{"error", "no guidance on domain " + std::to_string(ctx.bus.domain_id())}});
       return;
     }
-    msg::Mission out = bus::to_msg(mission);
-    lk.lock();
-    mission_w->publish(out, std::max<time::Nanos>(ctx.clock.now(), 0));
-    // The vehicle's status may say LOADED with this id already (an upload of the same mission
-    // again): count only statuses from guidance steps after this one reached it.
-    const std::uint64_t after = status_gen + 3;
-    const auto ok = [&] {
-      if (!status || status_gen < after) return false;
-      return (status->mission_id().to_string() == mission.id &&
-              status->state() == msg::MS_LOADED) ||
-             status->reason().to_string().find("mission '" + mission.id + "' rejected") !=
-                 std::string::npos;
-    };
-    const bool got = changed.wait_for(lk, std::chrono::duration<double>(sp.answer_timeout_s),
-                                      [&] { return stopping || ok(); });
-    if (!got || !ok()) {
-      last_answer = {{"command", "upload"},
-                     {"accepted", false},
-                     {"error", "guidance did not confirm mission '" + mission.id + "'"}};
-      last_answer["seq"] = ++answer_seq;
-      reply(res, 504, last_answer);
-      return;
+    msg::Mission out = bus::to_msg(*mission);
+    Pending p{"upload", 0, mission->id, 0, 0, {}};
+    {
+      std::lock_guard<std::mutex> lk(m);
+      if (auto busy = busy_locked("upload")) return reply(res, 429, *busy);
+      for (const auto& q : pending)
+        if (q.command_id == 0)
+          return reply(res, 429,
+                       {{"accepted", false},
+                        {"command", "upload"},
+                        {"error", "an upload is waiting for guidance's answer"}});
+      // The vehicle's status may say LOADED with this id already (an upload of the same
+      // mission again): count only statuses from guidance steps after this one reached it.
+      p.after_gen = status_gen + 3;
+      p.seq = ++answer_seq;
+      p.deadline = Steady::now() + std::chrono::duration_cast<Steady::duration>(
+                                       std::chrono::duration<double>(sp.answer_timeout_s));
+      pending.push_back(p);
     }
-    const bool loaded = status->state() == msg::MS_LOADED;
-    last_answer = {{"command", "upload"},
-                   {"accepted", loaded},
-                   {"state", bus::mission_state_name(status->state())},
-                   {"reason", loaded ? "" : status->reason().to_string()}};
-    last_answer["seq"] = ++answer_seq;
-    reply(res, 200, last_answer);
+    {
+      std::lock_guard<std::mutex> lk(pub_m);
+      mission_w->publish(out, std::max<time::Nanos>(ctx.clock.now(), 0));
+    }
+    reply(res, 202, {{"command", "upload"}, {"seq", p.seq}, {"pending", true}});
+  }
+
+  /// A POST handler behind the guard; its body, when there is one, must be JSON.
+  httplib::Server::Handler guarded(std::function<void(const httplib::Request&, httplib::Response&)> fn) {
+    return [this, fn](const httplib::Request& req, httplib::Response& res) {
+      if (refused(req, res)) return;
+      if (!req.body.empty() && json::parse(req.body, nullptr, false).is_discarded()) {
+        reply(res, 400, {{"accepted", false}, {"error", "the request body is not JSON"}});
+        return;
+      }
+      fn(req, res);
+    };
   }
 
   void routes() {
+    // Every GET is checked before routing (it has no body); a POST in its handler, after
+    // cpp-httplib has read its body (bounded by max_request_kib), so that the connection stays
+    // in step.
+    svr.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      if (req.method == "POST") return httplib::Server::HandlerResponse::Unhandled;
+      return refused(req, res) ? httplib::Server::HandlerResponse::Handled
+                               : httplib::Server::HandlerResponse::Unhandled;
+    });
+    // No framing by other sites (clickjacking the arm button), no sniffing, no inline script.
+    svr.set_default_headers(
+        {{"X-Frame-Options", "DENY"},
+         {"X-Content-Type-Options", "nosniff"},
+         {"Referrer-Policy", "no-referrer"},
+         {"Content-Security-Policy",
+          "default-src 'self'; frame-ancestors 'none'; base-uri 'none'; form-action 'none'"}});
+    const auto io = std::chrono::duration_cast<std::chrono::microseconds>(
+        std::chrono::duration<double>(wp.io_timeout_s));
+    svr.set_read_timeout(io);
+    svr.set_write_timeout(io);
+    svr.set_keep_alive_timeout(5);
+    svr.set_payload_max_length(static_cast<std::size_t>(wp.max_request_kib) * 1024);
     for (const auto& a : web_assets()) {
       const WebAsset* asset = &a;
       auto serve = [asset](const httplib::Request&, httplib::Response& res) {
@@ -531,15 +911,20 @@ struct WebServer::Impl {
       svr.Get(a.path, serve);
       if (a.path == "/index.html") svr.Get("/", serve);
     }
+    svr.Get("/api/session", [this](const httplib::Request&, httplib::Response& res) {
+      reply(res, 200,
+            {{"token", guard->token()}, {"header", "X-TP-Token"}, {"auth", guard->auth_enabled()}});
+    });
     svr.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
       reply(res, 200, state_json());
     });
     svr.Post(R"(/api/command/([^/]*))",
-             [this](const httplib::Request& req, httplib::Response& res) {
+             guarded([this](const httplib::Request& req, httplib::Response& res) {
                handle_command(req.matches[1], res);
-             });
-    svr.Post("/api/upload",
-             [this](const httplib::Request&, httplib::Response& res) { handle_upload(res); });
+             }));
+    svr.Post("/api/upload", guarded([this](const httplib::Request&, httplib::Response& res) {
+               handle_upload(res);
+             }));
     svr.set_exception_handler(
         [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
           std::string what = "internal error";
@@ -549,7 +934,7 @@ struct WebServer::Impl {
             what = e.what();
           } catch (...) {
           }
-          reply(res, 500, {{"error", what}});
+          reply(res, 500, {{"error", web::sanitize_text(what, 200)}});
         });
   }
 };
@@ -564,13 +949,19 @@ WebServer::~WebServer() {
 }
 
 void WebServer::set_mission_file(const tp::guidance::Mission& m) {
+  auto p = std::make_shared<const tp::guidance::Mission>(m);
   std::lock_guard<std::mutex> lk(impl_->m);
-  impl_->file_mission = m;
+  impl_->file_mission = std::move(p);
 }
 
 int WebServer::start(const std::string& bind, int port) {
   Impl& s = *impl_;
   if (s.started) throw std::runtime_error("web server already started");
+  if (!web::is_loopback_address(bind) && !s.auth.enabled()) {
+    throw WebConfigError("--bind " + bind +
+                         " is not a loopback address: the page then needs authentication "
+                         "(--auth-file FILE or station.web.auth_file; see --help)");
+  }
   // A browser that closes its connection mid-answer must not end the station.
   std::signal(SIGPIPE, SIG_IGN);
   int bound = port;
@@ -581,6 +972,8 @@ int WebServer::start(const std::string& bind, int port) {
     throw std::runtime_error("cannot bind " + bind + ":" + std::to_string(port) +
                              " (in use, or not an address of this host)");
   }
+  s.guard = std::make_unique<web::RequestGuard>(bind, bound, s.wp.allowed_hosts, s.auth,
+                                                web::random_hex(16));
   s.started = true;
   s.bus_thread = std::thread([&s] { s.bus_loop(); });
   s.http_thread = std::thread([&s] { s.svr.listen_after_bind(); });
@@ -605,11 +998,15 @@ int WebServer::serve(const std::string& bind, int port) {
   int bound = 0;
   try {
     bound = start(bind, port);
+  } catch (const WebConfigError& e) {
+    std::cerr << "station: web: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "station: web: " << e.what() << "\n";
     return 1;
   }
   std::cerr << "station: serving http://" << bind << ":" << bound << "/ (Ctrl-C stops)"
+            << (impl_->auth.enabled() ? "; authentication from " + impl_->wp.auth_file : "")
             << std::endl;
   while (!impl_->ctx.stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   stop();

@@ -12,3 +12,12 @@ target_include_directories(test_station_web PRIVATE ${PROJECT_SOURCE_DIR}/tests/
 add_dependencies(test_station_web tp-plant tp-motor-io tp-fusion tp-guidance tp-control tp-station)
 # Six processes and a browser: not beside the other system tests.
 set_tests_properties(test_station_web PROPERTIES RUN_SERIAL TRUE)
+
+# The web server in-process on a private domain, against forged samples and cross-site requests
+# (no browser, no vehicle stack); also runs tp-station for its exit codes.
+tp_add_gtest(NAME test_web_hardening LABEL system TIMEOUT 120
+             SOURCES test_web_hardening.cpp ${PROJECT_SOURCE_DIR}/tests/system/stack.cpp
+             LIBS tp_station_web)
+target_include_directories(test_web_hardening PRIVATE ${PROJECT_SOURCE_DIR}/tests/system)
+add_dependencies(test_web_hardening tp-station)
+set_tests_properties(test_web_hardening PROPERTIES LABELS "system;security")

@@ -222,8 +222,9 @@ std::vector<std::string> serve_argv(const std::vector<std::string>& common) {
 
 }  // namespace
 
-// Without a vehicle: the page is the embedded copy of services/station/web/, an unknown command
-// is a 400 with the reason, and a command with no guidance on the bus a 503 with the reason.
+// Without a vehicle: the page is the embedded copy of services/station/web/, a POST without the
+// session token is a 403, an unknown command a 400 with the reason, and a command with no
+// guidance on the bus a 503 with the reason.
 TEST(StationWeb, ServesTheEmbeddedPageAndRejectsBadCommands) {
   const int domain = 20 + (getpid() * 11 + 101) % 200;
   const std::string dir = std::filesystem::temp_directory_path().string() + "/tp-systest-web-api-" +
@@ -245,7 +246,15 @@ TEST(StationWeb, ServesTheEmbeddedPageAndRejectsBadCommands) {
     EXPECT_EQ(r->status, 200) << url;
     EXPECT_EQ(r->body, read_file(web + file)) << url << " differs from " << file;
   }
-  auto bogus = cli.Post("/api/command/bogus", "", "application/json");
+  // Every POST carries the session token the page reads from /api/session; without it, 403.
+  auto session = cli.Get("/api/session");
+  ASSERT_TRUE(session);
+  ASSERT_EQ(session->status, 200) << session->body;
+  const httplib::Headers tok{{"X-TP-Token", json::parse(session->body)["token"].get<std::string>()}};
+  auto no_token = cli.Post("/api/command/arm", "", "application/json");
+  ASSERT_TRUE(no_token);
+  EXPECT_EQ(no_token->status, 403) << no_token->body;
+  auto bogus = cli.Post("/api/command/bogus", tok, "", "application/json");
   ASSERT_TRUE(bogus);
   EXPECT_EQ(bogus->status, 400);
   const json b = json::parse(bogus->body);
@@ -253,11 +262,11 @@ TEST(StationWeb, ServesTheEmbeddedPageAndRejectsBadCommands) {
   EXPECT_NE(b["error"].get<std::string>().find("unknown command 'bogus'"), std::string::npos)
       << bogus->body;
   EXPECT_NE(b["error"].get<std::string>().find("arm"), std::string::npos) << bogus->body;
-  auto arm = cli.Post("/api/command/arm", "", "application/json");
+  auto arm = cli.Post("/api/command/arm", tok, "", "application/json");
   ASSERT_TRUE(arm);
   EXPECT_EQ(arm->status, 503) << arm->body;
   EXPECT_NE(arm->body.find("no guidance"), std::string::npos) << arm->body;
-  auto upload = cli.Post("/api/upload", "", "application/json");
+  auto upload = cli.Post("/api/upload", tok, "", "application/json");
   ASSERT_TRUE(upload);
   EXPECT_EQ(upload->status, 404) << upload->body;
   EXPECT_NE(upload->body.find("no mission file"), std::string::npos) << upload->body;

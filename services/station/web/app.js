@@ -260,6 +260,12 @@ function render(state) {
     }
   }
   for (const li of [...ul.children]) if (!seen.has(li.id)) li.remove();
+  // Samples the station refused (non-finite, out of range, from the future) and refused requests.
+  const bad = Object.entries(state.rejected || {}).filter(([, r]) => r.count > 0)
+      .map(([topic, r]) => topic + ' ' + r.count + ' (' + r.reason + ')');
+  const refused = Object.entries(state.refused_requests || {}).map(([why, n]) => why + ' ' + n);
+  setText('rejected', (bad.length ? 'rejected samples: ' + bad.join('; ') : 'rejected samples: none') +
+      (refused.length ? '; refused requests: ' + refused.join(', ') : ''));
 
   const m = state.mission;
   const ol = $('waypoints');
@@ -278,7 +284,20 @@ function render(state) {
     });
   }
   $('btn-upload').hidden = !state.can_upload;
-  if (state.last_answer && !pending) showAnswer(state.last_answer);
+  if (waiting) {
+    // The station answers a command at once with its number; the vehicle's answer comes with a
+    // later state.
+    const a = (state.answers || []).find((x) => x.seq === waiting.seq);
+    if (a) {
+      showAnswer(a);
+      done();
+    } else if (Date.now() > waiting.until) {
+      showAnswer({command: waiting.cmd, accepted: false, error: 'no answer from the station'});
+      done();
+    }
+  } else if (state.last_answer && !pending) {
+    showAnswer(state.last_answer);
+  }
   drawMap(state);
   drawChart(state);
 }
@@ -304,25 +323,63 @@ function showAnswer(a) {
 }
 
 // --- commands -----------------------------------------------------------------------------
+// Every POST carries the station's session token (from GET /api/session, which only a page of
+// this station can read) and a JSON body: the station refuses anything else, so that another
+// web page the operator has open cannot send commands.
+let token = null;
+async function session() {
+  const r = await fetch('/api/session', {cache: 'no-store'});
+  if (!r.ok) throw new Error('session: HTTP ' + r.status);
+  token = (await r.json()).token;
+}
+
+async function post(url) {
+  if (!token) await session();
+  const request = () => fetch(url, {
+    method: 'POST',
+    cache: 'no-store',
+    headers: {'Content-Type': 'application/json', 'X-TP-Token': token},
+    body: '{}',
+  });
+  let r = await request();
+  if (r.status === 403) {
+    // A restarted station has a new token: fetch it once and try again.
+    const a = await r.clone().json().catch(() => ({}));
+    if (a.reason === 'token') {
+      await session();
+      r = await request();
+    }
+  }
+  return r;
+}
+
 let pending = false;
+let waiting = null;  // {cmd, seq, until}: a command sent, its answer not seen yet
+function done() {
+  document.querySelectorAll('#buttons button').forEach((b) => (b.disabled = false));
+  pending = false;
+  waiting = null;
+}
+
 async function send(cmd) {
   pending = true;
-  const buttons = document.querySelectorAll('#buttons button');
-  buttons.forEach((b) => (b.disabled = true));
+  document.querySelectorAll('#buttons button').forEach((b) => (b.disabled = true));
   setText('answer', cmd + ': waiting for the vehicle...');
   $('answer').className = '';
   try {
     const url = cmd === 'upload' ? '/api/upload' : '/api/command/' + encodeURIComponent(cmd);
-    const r = await fetch(url, {method: 'POST'});
+    const r = await post(url);
     const a = await r.json();
     if (!a.command) a.command = cmd;
+    if (r.status === 202 && a.pending) {
+      waiting = {cmd: cmd, seq: a.seq, until: Date.now() + 120000};
+      return;
+    }
     showAnswer(a);
   } catch (e) {
     showAnswer({command: cmd, accepted: false, error: 'no answer from the station: ' + e.message});
-  } finally {
-    buttons.forEach((b) => (b.disabled = false));
-    pending = false;
   }
+  if (!waiting) done();
 }
 
 document.querySelectorAll('#buttons button').forEach((b) => {

@@ -1,0 +1,6 @@
+# The station web server's request and input rules (services/station/web/guard.hpp): no DDS.
+if(TARGET tp_station_web_guard)
+  find_package(nlohmann_json 3 REQUIRED)
+  tp_add_gtest(NAME station_web_guard_test LABEL unit SOURCES test_guard.cpp
+               LIBS tp_station_web_guard nlohmann_json::nlohmann_json)
+endif()

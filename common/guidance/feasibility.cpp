@@ -67,8 +67,6 @@ void FeasibilityParams::declare(tp::params::Registry& r, const std::string& p) {
       .add(p + "max_sprocket_rad_s", &max_sprocket_rad_s, "rad/s", 0.01, 1000.0,
            "sprocket speed limit (control.max_sprocket_rad_s, motor_io's limit)")
       .add(p + "max_slip", &max_slip, "-", 0.01, 0.99, "highest slip the controller asks")
-      .add(p + "max_speed_m_s", &max_speed_m_s, "m/s", 0.0, 100.0,
-           "operator speed cap; 0 = the tracks' own straight-running top speed")
       .add(p + "min_speed_m_s", &min_speed_m_s, "m/s", 0.0, 1.0,
            "guidance.min_speed_m_s: slower way points are raised to it")
       .add(p + "tangent_blend_m", &tangent_blend_m, "m", 0.0, 10.0,
@@ -88,12 +86,7 @@ void FeasibilityParams::declare(tp::params::Registry& r, const std::string& p) {
       .add(p + "min_segment_m", &min_segment_m, "m", 0.0, 100.0,
            "segments shorter than this are a warning (their direction is noise)")
       .add(p + "settle_min_turn_deg", &settle_min_turn_deg, "deg", 0.0, 180.0,
-           "corners this sharp need the LOS distance K*L to settle before the next one")
-      .add(p + "bed_x_min_m", &bed_x_min_m, "m", -1e6, 1e6, "bed/workspace x minimum (world)")
-      .add(p + "bed_x_max_m", &bed_x_max_m, "m", -1e6, 1e6,
-           "bed/workspace x maximum; <= bed_x_min_m: no bed configured")
-      .add(p + "bed_y_min_m", &bed_y_min_m, "m", -1e6, 1e6, "bed/workspace y minimum (world)")
-      .add(p + "bed_y_max_m", &bed_y_max_m, "m", -1e6, 1e6, "bed/workspace y maximum");
+           "corners this sharp need the LOS distance K*L to settle before the next one");
 }
 
 void FeasibilityParams::validate() const {
@@ -104,8 +97,7 @@ void FeasibilityParams::validate() const {
           "feasibility: corner_model '" + corner_model + "' is not fillet or blend");
   require(warn_overshoot_m <= max_overshoot_m,
           "feasibility: warn_overshoot_m must not exceed max_overshoot_m");
-  require(!(bed_x_max_m > bed_x_min_m) == !(bed_y_max_m > bed_y_min_m),
-          "feasibility: set both the bed's x and y ranges (max > min), or neither");
+  limits.validate();
 }
 
 std::string to_string(const Finding& fd) {
@@ -170,32 +162,37 @@ double max_yaw_rate_rad_s(double speed_m_s, const FeasibilityParams& p) {
   return std::min(outer, inner);
 }
 
+MissionLimits effective_limits(const FeasibilityParams& p) {
+  MissionLimits l = p.limits;
+  const TurnCapability cap = turn_capability(p);
+  if (cap.can_move) l.max_speed_m_s = std::min(l.max_speed_m_s, cap.max_speed_m_s);
+  return l;
+}
+
 FeasibilityReport check_feasibility(const Mission& m, const FeasibilityParams& p) {
   p.validate();
   FeasibilityReport report;
   const Ctx cx{m, p, report};
   const auto& w = m.waypoints;
-  const int n = static_cast<int>(w.size());
   const TurnCapability cap = turn_capability(p);
-  const double v_cap =
-      p.max_speed_m_s > 0 ? std::min(p.max_speed_m_s, cap.max_speed_m_s) : cap.max_speed_m_s;
+  const MissionLimits& lim = p.limits;
   const double delta_m = m.los_k * m.vehicle_length_m;
-  const bool delta_ok = std::isfinite(delta_m) && m.los_k > 0 && m.vehicle_length_m > 0;
+  const bool delta_ok = std::isfinite(delta_m) && m.los_k > 0 && m.vehicle_length_m > 0 &&
+                        delta_m >= lim.min_lookahead_m && delta_m <= lim.max_lookahead_m;
 
-  // Mission-level: what validate_mission checks besides the way points (id, K*L, radii, ...).
-  {
-    Mission probe = m;
-    probe.waypoints = {{0, 0, 1}, {1, 0, 1}};
-    try {
-      validate_mission(probe);
-    } catch (const MissionError& e) {
-      cx.add(-1, Severity::Error, "mission", e.what());
-    }
+  // Everything validate_mission refuses (form and limits), at its way point: one rule for the
+  // station's verdict and guidance's acceptance. bad[i]: way point i already has an error.
+  const auto problems = mission_problems(m, lim);
+  std::vector<bool> bad(w.size(), false);
+  for (const auto& pr : problems) {
+    cx.add(pr.waypoint, Severity::Error, pr.check.c_str(), pr.reason);
+    if (pr.waypoint >= 0) bad[static_cast<std::size_t>(pr.waypoint)] = true;
   }
-  if (n < 2) {
-    cx.add(-1, Severity::Error, "geometry",
-           "needs at least two way points, has " + std::to_string(n));
+  if (w.size() > std::min<std::size_t>(kMaxMissionWaypoints,
+                                       static_cast<std::size_t>(lim.max_waypoints))) {
+    return report;  // too long to look at further (mission_problems did not either)
   }
+  const int n = static_cast<int>(w.size());
   if (!cap.can_move) {
     cx.add(-1, Severity::Error, "traction",
            "the tracks cannot overcome the motion resistance R = " +
@@ -209,33 +206,22 @@ FeasibilityReport check_feasibility(const Mission& m, const FeasibilityParams& p
                f(p.vehicle.length_m) + " m: the LOS distance K*L is not what was intended");
   }
 
-  // Per way point: finite values, speeds, bed.
+  // Per way point, beyond the limits: the tracks' own top speed, speed floor, steering headroom,
+  // closeness to the region's edge.
   std::vector<bool> ok(w.size(), true);
   const double overhang_m = 0.5 * p.vehicle.width_m;
   for (int i = 0; i < n; ++i) {
     const Waypoint& q = w[i];
-    if (!finite_wp(q)) {
-      ok[i] = false;
-      cx.add(i, Severity::Error, "geometry",
-             "not a finite number (x_m " + f(q.x_m, 3) + ", y_m " + f(q.y_m, 3) + ", speed_m_s " +
-                 f(q.speed_m_s, 3) + ")");
-      continue;
-    }
+    // Model checks only between points inside the region (1e308 would make them inf/NaN).
+    ok[i] = finite_wp(q) && lim.region.contains(q.x_m, q.y_m);
+    if (bad[i]) continue;
     const bool last = i + 1 == n;
-    if (q.speed_m_s < 0) {
-      cx.add(i, Severity::Error, "speed", "negative speed " + f(q.speed_m_s, 3) + " m/s");
-    } else if (q.speed_m_s == 0 && !last) {
+    if (cap.can_move && q.speed_m_s > cap.max_speed_m_s) {
       cx.add(i, Severity::Error, "speed",
-             "zero speed before the last way point (the vehicle would stop there)");
-    } else if (cap.can_move && q.speed_m_s > v_cap) {
-      cx.add(i, Severity::Error, "speed",
-             "speed " + f(q.speed_m_s, 3) + " m/s is above the limit " + f(v_cap, 3) + " m/s (" +
-                 (p.max_speed_m_s > 0 && p.max_speed_m_s < cap.max_speed_m_s
-                      ? std::string("operator cap")
-                      : "sprocket limit " + f(p.max_sprocket_rad_s, 1) + " rad/s x r " +
-                            f(p.vehicle.sprocket_radius_m, 3) + " m at the straight slip " +
-                            f(cap.straight_slip, 3)) +
-                 ")");
+             "speed " + f(q.speed_m_s, 3) + " m/s is above the tracks' top speed " +
+                 f(cap.max_speed_m_s, 3) + " m/s (sprocket limit " + f(p.max_sprocket_rad_s, 1) +
+                 " rad/s x r " + f(p.vehicle.sprocket_radius_m, 3) + " m at the straight slip " +
+                 f(cap.straight_slip, 3) + ")");
     } else if (q.speed_m_s > 0 && q.speed_m_s < p.min_speed_m_s && !last) {
       cx.add(i, Severity::Warning, "speed",
              "speed " + f(q.speed_m_s, 3) + " m/s is below guidance's floor " +
@@ -247,21 +233,12 @@ FeasibilityReport check_feasibility(const Mission& m, const FeasibilityParams& p
                  f(max_yaw_rate_rad_s(q.speed_m_s, p), 3) +
                  " rad/s of yaw rate to steer with (sprocket limit)");
     }
-    if (p.has_bed()) {
-      const bool inside = q.x_m >= p.bed_x_min_m && q.x_m <= p.bed_x_max_m &&
-                          q.y_m >= p.bed_y_min_m && q.y_m <= p.bed_y_max_m;
-      const double edge = std::min({q.x_m - p.bed_x_min_m, p.bed_x_max_m - q.x_m,
-                                    q.y_m - p.bed_y_min_m, p.bed_y_max_m - q.y_m});
-      const std::string where = "(" + f(q.x_m) + ", " + f(q.y_m) + ") m";
-      const std::string bed = "the bed [" + f(p.bed_x_min_m) + ", " + f(p.bed_x_max_m) + "] x [" +
-                              f(p.bed_y_min_m) + ", " + f(p.bed_y_max_m) + "] m";
-      if (!inside) {
-        cx.add(i, Severity::Error, "bed", where + " is outside " + bed);
-      } else if (edge < overhang_m) {
-        cx.add(i, Severity::Warning, "bed",
-               where + " is " + f(edge) + " m from the edge of " + bed + ": the body (half width " +
-                   f(overhang_m) + " m) reaches past it");
-      }
+    const double edge = lim.region.edge_distance_m(q.x_m, q.y_m);
+    if (edge >= 0 && edge < overhang_m) {
+      cx.add(i, Severity::Warning, "region",
+             "(" + f(q.x_m) + ", " + f(q.y_m) + ") m is " + f(edge) +
+                 " m from the edge of the operating region " + lim.region.describe() +
+                 ": the body (half width " + f(overhang_m) + " m) reaches past it");
     }
   }
 
@@ -277,9 +254,7 @@ FeasibilityReport check_feasibility(const Mission& m, const FeasibilityParams& p
     const double dy = w[s + 1].y_m - w[s].y_m;
     len[s] = std::hypot(dx, dy);
     if (len[s] < kRepeated_m) {
-      cx.add(s + 1, Severity::Error, "geometry",
-             "repeats way point " + std::to_string(s) + " (zero-length segment)");
-      continue;
+      continue;  // an error of mission_problems' (zero-length segment)
     }
     seg_ok[s] = true;
     heading[s] = std::atan2(dy, dx);

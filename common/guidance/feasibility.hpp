@@ -3,11 +3,14 @@
 // Every finding names the way point (or -1 for the whole mission), a severity and the reason.
 // A mission is feasible when it has no error; warnings say where tracking will be poorer.
 //
-// Geometry and speeds: fewer than two way points, NaN/inf, repeated points, segments shorter than
+// Limits and form: every problem validate_mission(m, effective_limits(p)) would refuse (way-point
+// count, NaN/inf, repeated points, way points or start pose outside the operating region, speed
+// above the limit, K*L outside its range, link-loss timeout outside its range, policy continue
+// without the operator's permission; mission_problems in mission.hpp) is an error at its way
+// point, so what the station calls feasible the vehicle accepts. Besides: segments shorter than
 // min_segment_m (their direction is noise), a path that doubles back (turn >= 179 deg, its turn
-// direction undefined), way points outside the configured bed (or closer to its edge than half
-// the vehicle's diagonal), negative speed, zero speed before the end, speed above what the
-// tracks can give, speed below guidance's floor.
+// direction undefined), way points closer to the region's edge than half the vehicle's width,
+// speed above what the tracks can give, speed below guidance's floor.
 //
 // Turning. Hong et al., "A path tracking control algorithm for underwater mining vehicles":
 // Eq. 1-3 (forces and moments), Eq. 4-5 (slip), Eq. 6 in Wong's form (traction), Eq. 7-11 (LOS).
@@ -87,7 +90,10 @@ struct FeasibilityParams {
   double gravity_m_s2 = 9.81;          ///< g, for the vehicle's weight (in air, as the test bed)
   double max_sprocket_rad_s = 10.0;    ///< w_max [rad/s]: control.max_sprocket_rad_s / motor_io
   double max_slip = 0.9;               ///< highest slip the controller asks [-] (control.max_slip)
-  double max_speed_m_s = 0.0;          ///< operator speed cap [m/s]; 0: the tracks' own v_max
+  /// What may be flown (way-point cap, region, speed cap, K*L, link loss); declared by the caller
+  /// (MissionLimits::declare). Its max_speed_m_s is the operator's cap; the tracks' own top speed
+  /// applies as well (effective_limits).
+  MissionLimits limits;
   double min_speed_m_s = 0.02;         ///< guidance.min_speed_m_s [m/s]
   double tangent_blend_m = 0.3;        ///< guidance.tangent_blend_m [m]
   std::string corner_model = "fillet";
@@ -99,17 +105,11 @@ struct FeasibilityParams {
   double max_overshoot_m = 0.3;       ///< predicted overshoot above this: error [m]
   double min_segment_m = 0.01;        ///< shorter segments: warning [m]
   double settle_min_turn_deg = 20.0;  ///< corners at least this sharp need to settle [deg]
-  /// The bed (workspace) in the world frame [m]; none when bed_x_max_m <= bed_x_min_m.
-  double bed_x_min_m = 0.0;
-  double bed_x_max_m = 0.0;
-  double bed_y_min_m = 0.0;
-  double bed_y_max_m = 0.0;
 
-  /// Declares the scalar parameters above (not vehicle/soil) under `prefix`.
+  /// Declares the scalar parameters above (not vehicle/soil/limits) under `prefix`.
   void declare(tp::params::Registry& r, const std::string& prefix = "feasibility.");
-  /// Throws tp::params::ParamError on a contradiction (also validates vehicle and soil).
+  /// Throws tp::params::ParamError on a contradiction (also validates vehicle, soil, limits).
   void validate() const;
-  bool has_bed() const { return bed_x_max_m > bed_x_min_m && bed_y_max_m > bed_y_min_m; }
 };
 
 enum class Severity { Warning, Error };
@@ -151,6 +151,10 @@ TurnCapability turn_capability(const FeasibilityParams& p);
 
 /// psidot_max(v) [rad/s] of step 2 (<= 0 when v leaves no sprocket headroom); 0 if !can_turn.
 double max_yaw_rate_rad_s(double speed_m_s, const FeasibilityParams& p);
+
+/// p.limits with max_speed_m_s lowered to the tracks' straight-running top speed
+/// r w_max (1 - i_0) (when they can move at all): what the station validates a mission with.
+MissionLimits effective_limits(const FeasibilityParams& p);
 
 /// Runs every check; never throws on a bad mission (that is what the findings are for), throws
 /// tp::params::ParamError on bad parameters.

@@ -13,10 +13,14 @@
 //   vehicle_length_m: 0.9        # L [m] (required); K*L is the look-ahead
 //   accept_radius_m: 0.05        # optional, default 0.05: done within this of the last point
 //   link_loss: {policy: stop, timeout_s: 5}   # optional; policy stop|continue, default stop/5 s
+//                                # (continue only where MissionLimits allows it)
 //   start: {x_m: 0.5, y_m: 1.0, yaw_rad: 0.0} # optional start pose, used by the simulator
-//   waypoints:                   # world frame [x_m, y_m, speed_m_s], at least two
+//   waypoints:                   # world frame [x_m, y_m, speed_m_s], 2..10,000
 //     - [0.5, 1.0, 0.1]
 //     - [2.5, 1.0, 0.1]
+//
+// Both readers stop at kMaxMissionWaypoints (the Mission topic's bound) with an error naming the
+// count; everything else about what may be flown is MissionLimits' (validate_mission below).
 //
 // CSV mission files (*.csv): one way point per line, `x_m,y_m[,speed_m_s]`, an optional first
 // line naming the columns (x or x_m, y or y_m, speed or speed_m_s), blank lines and '#' comments
@@ -29,10 +33,14 @@
 // yaw counter-clockwise from +x in (-pi, pi].
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "guidance/region.hpp"
+#include "params/params.hpp"
 
 namespace tp::guidance {
 
@@ -88,10 +96,62 @@ using LinkLossPolicy = Mission::LinkLossPolicy;
 /// Longest accepted mission id (fits a bounded 64-byte string with its terminator).
 constexpr std::size_t kMaxMissionIdLength = 63;
 
-/// Throws MissionError naming the first problem: bad id, fewer than two way points, NaN/inf,
-/// zero-length segment, negative speed, zero speed on a way point other than the last, K*L <= 0,
-/// negative accept radius, non-positive link-loss timeout, non-finite start pose.
+/// Most way points any mission may have: the Mission topic's sequence bound (idl/mission.idl).
+/// The YAML and CSV readers stop here; MissionLimits::max_waypoints may set a lower limit.
+constexpr std::size_t kMaxMissionWaypoints = 10000;
+
+/// What an operator may ask of the vehicle, checked the same way by the station (upload,
+/// validate, run) and by guidance when a Mission arrives. Defaults are the paper's test bed.
+struct MissionLimits {
+  int max_waypoints = static_cast<int>(kMaxMissionWaypoints);  ///< [-] 2..kMaxMissionWaypoints
+  /// Way points and the start pose must lie inside it (edges included).
+  OperatingRegion region;
+  /// [m/s] no way point faster. The station lowers it to the tracks' top speed
+  /// r w_max (1 - i_0) (feasibility.hpp, effective_limits); 0.5 m/s is r w_max of Table 1's
+  /// vehicle (r 0.05 m, w_max 10 rad/s) without slip.
+  double max_speed_m_s = 0.5;
+  /// [m] K*L at least this: below it the LOS law (Eq. 11) steers on position noise.
+  double min_lookahead_m = 0.05;
+  /// [m] K*L at most this: beyond it the correction atan(e / (K L)) vanishes.
+  double max_lookahead_m = 10.0;
+  /// [s] the mission's link-loss timeout must lie in [min, max].
+  double min_link_loss_timeout_s = 0.5;
+  double max_link_loss_timeout_s = 60.0;
+  /// Link-loss policy "continue" (drive on without an operator) only when this is set by the
+  /// operator (tp-station --allow-link-loss-continue, and the vehicle's own parameter).
+  bool allow_link_loss_continue = false;
+
+  /// Declares the limits under `prefix` and the region under `region_prefix` (an empty
+  /// region_prefix leaves the region to the caller, e.g. when another part declares it).
+  void declare(tp::params::Registry& r, const std::string& prefix = "mission.",
+               const std::string& region_prefix = "region.");
+  /// Throws tp::params::ParamError on a contradiction (min above max, a bad region).
+  void validate() const;
+};
+
+/// One reason a mission cannot be flown.
+struct MissionProblem {
+  int waypoint = -1;   ///< way point index, -1 for the whole mission
+  std::string check;   ///< mission, geometry, speed, region, los, link_loss
+  std::string reason;  ///< for the operator, with the numbers and the limit
+};
+
+/// Every problem of the mission's form (what any consumer needs: id, at least two and at most
+/// kMaxMissionWaypoints way points, finite values, no zero-length segment, speeds >= 0 and
+/// > 0 before the last, K > 0 and L > 0, accept radius >= 0, link-loss timeout > 0, finite
+/// start pose): id and way-point count first, then each way point's first problem in order,
+/// then the other mission-level ones.
+std::vector<MissionProblem> mission_problems(const Mission& m);
+/// The form above and the limits: way point count, way points and start pose inside the region,
+/// speed <= max_speed_m_s, K*L within [min_lookahead_m, max_lookahead_m], link-loss timeout
+/// within its range, policy continue only when allowed. check_feasibility reports the same.
+std::vector<MissionProblem> mission_problems(const Mission& m, const MissionLimits& limits);
+
+/// Throws MissionError naming the first problem of mission_problems(m) ("mission 'id': waypoint
+/// 3: ..."). The form only: readers, Path and LOS use it; operator missions need the limits.
 void validate_mission(const Mission& m);
+/// Throws MissionError naming the first problem of mission_problems(m, limits).
+void validate_mission(const Mission& m, const MissionLimits& limits);
 
 /// Parses the YAML text above and validates it. `source_name` (a file name, "upload", ...)
 /// starts every error message. Throws MissionError.

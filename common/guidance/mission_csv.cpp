@@ -108,8 +108,15 @@ Mission parse_mission_csv(const std::string& text, const std::string& source_nam
         fail(std::string(names[c]) + " '" + cells[c] + "' is not a number");
       }
     }
-    if (m.waypoints.size() >= 1000) {
-      fail("more than 1000 way points (the Mission topic's limit)");
+    if (m.waypoints.size() >= kMaxMissionWaypoints) {
+      // Count the rest without keeping them, so the message says how long the file is.
+      std::size_t rows = m.waypoints.size() + 1;
+      while (std::getline(in, raw)) {
+        const auto h = raw.find('#');
+        if (!trim(h == std::string::npos ? raw : raw.substr(0, h)).empty()) ++rows;
+      }
+      fail(std::to_string(rows) + " way points, more than the limit of " +
+           std::to_string(kMaxMissionWaypoints));
     }
     m.waypoints.push_back({v[0], v[1], v[2]});
   }

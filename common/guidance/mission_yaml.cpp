@@ -123,6 +123,11 @@ class Reader {
     if (!wps.IsSequence()) {
       fail(wps, "waypoints must be a list of [x_m, y_m, speed_m_s]");
     }
+    if (wps.size() > kMaxMissionWaypoints) {
+      fail(wps, "waypoints: " + std::to_string(wps.size()) + " way points, more than the limit of " +
+                    std::to_string(kMaxMissionWaypoints));
+    }
+    m.waypoints.reserve(wps.size());
     for (std::size_t i = 0; i < wps.size(); ++i) {
       const auto w = wps[i];
       const std::string what = "waypoint " + std::to_string(i);

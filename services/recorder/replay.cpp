@@ -11,12 +11,62 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bus/topics.hpp"
 #include "recorder/codec.hpp"
+#include "recorder/topic_table.hpp"
 
 namespace tp::recorder {
 
 namespace dds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
+
+bool is_command_topic(const std::string& topic, const std::string& recorded_qos_class) {
+  auto commanding = [](const std::string& qos) {
+    return qos == bus::qos::kCommands || qos == bus::qos::kMission;
+  };
+  for (const auto& t : trackpilot_topics()) {
+    if (t.name == topic) return commanding(t.qos_class) || commanding(recorded_qos_class);
+  }
+  return commanding(recorded_qos_class);
+}
+
+TopicSelection select_replay_topics(const std::vector<std::pair<std::string, std::string>>& recorded,
+                                    const std::vector<std::string>& requested,
+                                    bool include_commands) {
+  std::set<std::string> wanted(requested.begin(), requested.end());
+  for (const auto& name : wanted) {
+    bool found = false;
+    for (const auto& [n, qos] : recorded) {
+      if (n != name) continue;
+      found = true;
+      if (!include_commands && is_command_topic(n, qos))
+        throw std::invalid_argument("topic '" + name +
+                                    "' commands the vehicle; replaying it needs --include-commands");
+    }
+    if (!found) throw std::invalid_argument("topic '" + name + "' was not recorded");
+  }
+  TopicSelection out;
+  for (const auto& [name, qos] : recorded) {
+    if (!wanted.empty() && !wanted.count(name)) continue;
+    (include_commands || !is_command_topic(name, qos) ? out.replay : out.skipped).push_back(name);
+  }
+  return out;
+}
+
+std::string check_replay_domain(const std::optional<int>& domain, bool allow_production) {
+  if (!domain) {
+    return "--domain is required: name the DDS domain to replay onto (never the vehicle's "
+           "production domain " +
+           std::to_string(kProductionDomain) + " without --allow-production-domain)";
+  }
+  if (*domain == kProductionDomain && !allow_production) {
+    return "domain " + std::to_string(kProductionDomain) +
+           " is the production domain of the vehicle and station (deploy/hosts/*/host.env); "
+           "replaying onto it would feed recorded data to a live vehicle. Use another domain, or "
+           "--allow-production-domain if the vehicle is not there";
+  }
+  return "";
+}
 
 void ReplayOptions::validate() const {
   if (!(rate > 0 && rate <= 1000)) {
@@ -136,6 +186,19 @@ Replayer::Replayer(bus::Bus& bus, const BagReader& bag, const ReplayOptions& opt
   for (const auto& name : wanted) {
     if (!bag_.topic(name)) throw BagError("topic '" + name + "' is not in " + bag_.path());
   }
+  std::vector<std::pair<std::string, std::string>> recorded;
+  for (const auto& t : bag_.topics()) recorded.emplace_back(t.name, t.qos_class);
+  TopicSelection sel;
+  try {
+    sel = select_replay_topics(recorded, opt_.topics, opt_.include_commands);
+  } catch (const std::invalid_argument& e) {
+    throw BagError(e.what());
+  }
+  for (const auto& name : sel.skipped) {
+    log_ << "replay: skipping " << name
+         << ": it commands the vehicle (replay it with --include-commands)\n";
+  }
+  wanted = std::set<std::string>(sel.replay.begin(), sel.replay.end());
   for (const auto& name : opt_.wait_for) {
     if (!bag_.topic(name))
       throw BagError("--wait-for topic '" + name + "' is not in " + bag_.path());
@@ -146,7 +209,7 @@ Replayer::Replayer(bus::Bus& bus, const BagReader& bag, const ReplayOptions& opt
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   if (!publisher_) throw std::runtime_error("cannot create a DDS publisher for the replay");
   for (const auto& t : bag_.topics()) {
-    if (!wanted.empty() && !wanted.count(t.name)) continue;
+    if (!wanted.count(t.name)) continue;
     const bool known = visit_type(t.type, [&](auto* tag) {
       using T = std::remove_pointer_t<decltype(tag)>;
       pubs_[t.id] = std::make_unique<TypedRepublisher<T>>(participant_, publisher_, t);

@@ -3,6 +3,11 @@
 // relative wall-clock timing divided by the rate. Each topic is published with the QoS class it
 // was recorded with. Replay onto a domain where the live writers of those topics are not
 // running (a second plant clock would confuse every service).
+//
+// A replay must never drive a vehicle: command and mission topics (TrackSpeedCommand,
+// MotorDrive, MissionCommand, Mission: QoS classes commands and mission) are left out unless
+// ReplayOptions::include_commands, and tp-replay refuses the production domain (deploy/hosts:
+// TP_DOMAIN=0) unless told so explicitly.
 #pragma once
 
 #include <atomic>
@@ -10,7 +15,9 @@
 #include <iosfwd>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bus/bus.hpp"
@@ -18,10 +25,35 @@
 
 namespace tp::recorder {
 
+/// The DDS domain the vehicle and station use in production (deploy/hosts/*/host.env).
+inline constexpr int kProductionDomain = 0;
+
+/// Whether `topic` commands the vehicle or sets its mission: its QoS class in the topic table
+/// (topic_table.hpp), or else `recorded_qos_class`, is "commands" or "mission".
+bool is_command_topic(const std::string& topic, const std::string& recorded_qos_class = "");
+
+struct TopicSelection {
+  std::vector<std::string> replay;   ///< topics to write, in the order of `recorded`
+  std::vector<std::string> skipped;  ///< command/mission topics left out
+};
+
+/// Which of the `recorded` topics (name, QoS class) a replay writes: `requested` (empty: all),
+/// without command and mission topics unless `include_commands`. Throws std::invalid_argument
+/// when `requested` names a topic that was not recorded, or a command/mission topic without
+/// include_commands.
+TopicSelection select_replay_topics(const std::vector<std::pair<std::string, std::string>>& recorded,
+                                    const std::vector<std::string>& requested,
+                                    bool include_commands);
+
+/// Empty when tp-replay may write to a domain; else why not (exit code 2). `domain` unset: not
+/// given on the command line (the replay has no default domain).
+std::string check_replay_domain(const std::optional<int>& domain, bool allow_production);
+
 struct ReplayOptions {
   double rate = 1.0;                  ///< [-] recorded seconds per wall second, > 0
   bool loop = false;                  ///< start again at the end until stopped
   std::vector<std::string> topics;    ///< only these (empty: every recorded topic)
+  bool include_commands = false;      ///< also write command and mission topics
   std::vector<std::string> wait_for;  ///< wait until these topics have a matched reader
   double wait_timeout_s = 10.0;       ///< [s] wall time for wait_for
   double start_delay_s = 1.0;         ///< [s] discovery time before the first message
@@ -39,9 +71,10 @@ struct ReplayResult {
 
 class Replayer {
  public:
-  /// Creates one writer per selected topic on `bus`'s participant. Throws BagError on an
-  /// unknown --topics name, and std::runtime_error when a writer cannot be created. Topics of a
-  /// type this build does not know are skipped with a line on `log`.
+  /// Creates one writer per selected topic (select_replay_topics) on `bus`'s participant.
+  /// Throws BagError on an unknown --topics name or a command topic asked for without
+  /// include_commands, and std::runtime_error when a writer cannot be created. Skipped command
+  /// topics, and topics of a type this build does not know, get a line on `log`.
   Replayer(bus::Bus& bus, const BagReader& bag, const ReplayOptions& options, std::ostream& log);
   ~Replayer();
   Replayer(const Replayer&) = delete;

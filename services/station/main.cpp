@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   std::string mission_file, out_dir, command;
   bool resume_after_link_loss = false;
   bool force = false;
+  bool allow_link_loss_continue = false;
   CLI::App* validate = nullptr;
   CLI::App* run = nullptr;
   CLI::App* upload = nullptr;
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
   tp::bus::ServiceSpec spec{
       "station", "trackpilot operator station",
       [&] {
+        // The operator's explicit permission, as mission.allow_link_loss_continue=true.
+        if (allow_link_loss_continue) params.feasibility.limits.allow_link_loss_continue = true;
         params.validate();
         web_params.validate();
       },
@@ -66,7 +69,13 @@ int main(int argc, char** argv) {
             ->check(CLI::ExistingFile);
         validate->fallthrough();
         for (auto* sc : {run, upload, serve})
-          sc->add_flag("--force", force, "send a mission with feasibility errors anyway");
+          sc->add_flag("--force", force,
+                       "send a mission with feasibility errors anyway (never one outside the "
+                       "mission limits)");
+        for (auto* sc : {run, upload, serve, validate})
+          sc->add_flag("--allow-link-loss-continue", allow_link_loss_continue,
+                       "accept a mission whose link-loss policy is 'continue' (the vehicle drives "
+                       "on without an operator; the vehicle must allow it too)");
         app.require_subcommand(0, 1);
         for (auto* sc : {run, upload, cmd, monitor, serve}) sc->fallthrough();
       },

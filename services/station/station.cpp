@@ -39,6 +39,8 @@ void StationParams::declare(tp::params::Registry& r, const std::string& p) {
   feasibility.vehicle.declare(r, "vehicle.");
   feasibility.soil.declare(r, "soil.");
   feasibility.declare(r, p + "feasibility.");
+  // Unprefixed, as on the vehicle: one host file sets the same limits and region for both.
+  feasibility.limits.declare(r, "mission.", "region.");
 }
 
 void StationParams::validate() const {
@@ -91,10 +93,12 @@ int check_before_upload(const std::string& path, const StationParams& p, bool fo
   const auto r = tp::guidance::check_feasibility(m, p.feasibility);
   print_findings(r, std::cerr, "station: ");
   try {
-    tp::guidance::validate_mission(m);
+    // The mission limits (region, speed, K*L, link loss) are not the model's predictions: a
+    // mission outside them is never sent, --force or not.
+    tp::guidance::validate_mission(m, tp::guidance::effective_limits(p.feasibility));
   } catch (const tp::guidance::MissionError& e) {
-    std::cerr << "station: mission rejected before upload (guidance would refuse it, --force "
-                 "does not send it): "
+    std::cerr << "station: mission rejected before upload (outside the mission limits or "
+                 "malformed; --force does not send it): "
               << e.what() << "\n";
     return 2;
   }

@@ -25,8 +25,9 @@ struct StationParams {
   double link_timeout_s = 3.0;        ///< wall time without PathStatus: the link counts as lost
   double link_wait_s = 300.0;         ///< run: wall time to wait for a lost link to come back
   bool auto_resume = false;  ///< run: resume a mission the vehicle paused for link loss, once back
-  /// Pre-upload checks: the vehicle and soil (vehicle.*, soil.*, deploy/config/vehicle.yaml)
-  /// and station.feasibility.* (limits, bed).
+  /// Pre-upload checks: the vehicle and soil (vehicle.*, soil.*, deploy/config/vehicle.yaml),
+  /// station.feasibility.* (the model's thresholds) and the mission limits, mission.* and the
+  /// operating region region.* (feasibility.limits), named as on the vehicle.
   tp::guidance::FeasibilityParams feasibility;
   MonitorConfig monitor;  ///< station.monitor.*: stale/fix/ETA thresholds of the monitor
 
@@ -41,7 +42,8 @@ int validate_mission_file(const std::string& path, const StationParams& p, std::
 
 /// The check upload and run make first: prints the findings (stderr) and returns 0 when the
 /// mission may be sent, 2 when not. `force` sends a mission with feasibility errors anyway (its
-/// findings printed), but never one guidance would reject (NaN, repeated points, bad K*L, ...).
+/// findings printed), but never one outside the mission limits or malformed (validate_mission
+/// with effective_limits: region, speed, K*L, link loss, NaN, repeated points, ...).
 int check_before_upload(const std::string& path, const StationParams& p, bool force);
 
 class Station {

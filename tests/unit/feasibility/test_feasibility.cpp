@@ -31,8 +31,8 @@ std::string slurp(const std::string& path) {
 
 FeasibilityParams bed_params() {
   FeasibilityParams p;  // the Table 1 vehicle on the default soil, the 6.0 m x 3.7 m soil bin
-  p.bed_x_max_m = 6.0;
-  p.bed_y_max_m = 3.7;
+  EXPECT_DOUBLE_EQ(p.limits.region.x_max_m, 6.0);
+  EXPECT_DOUBLE_EQ(p.limits.region.y_max_m, 3.7);
   return p;
 }
 
@@ -165,7 +165,7 @@ TEST(Feasibility, SpeedAboveTheVehiclesLimitIsAnError) {
   EXPECT_EQ(r.errors(), 1u) << dump(r);
   // An operator cap below the tracks' limit applies too.
   FeasibilityParams capped = p;
-  capped.max_speed_m_s = 0.08;
+  capped.limits.max_speed_m_s = 0.08;
   const auto c = check_feasibility(straight({{1, 1, 0.1}, {3, 1, 0.05}}), capped);
   EXPECT_TRUE(has(c, 0, Severity::Error, "speed")) << dump(c);
   EXPECT_FALSE(has(c, 1, Severity::Error, "speed")) << dump(c);
@@ -185,17 +185,103 @@ TEST(Feasibility, GeometryAndBed) {
   const auto back = check_feasibility(straight({{1, 1, 0.1}, {3, 1, 0.1}, {2, 1, 0.1}}), p);
   EXPECT_TRUE(has(back, 1, Severity::Error, "turn")) << dump(back);
   const auto out = check_feasibility(straight({{1, 1, 0.1}, {6.5, 1, 0.1}}), p);
-  EXPECT_TRUE(has(out, 1, Severity::Error, "bed")) << dump(out);
+  EXPECT_TRUE(has(out, 1, Severity::Error, "region")) << dump(out);
   const auto edge = check_feasibility(straight({{1, 1, 0.1}, {5.8, 1, 0.1}}), p);
-  EXPECT_TRUE(has(edge, 1, Severity::Warning, "bed")) << dump(edge);
+  EXPECT_TRUE(has(edge, 1, Severity::Warning, "region")) << dump(edge);
   EXPECT_TRUE(edge.feasible());
-  // Without a bed the same point is fine.
-  EXPECT_TRUE(check_feasibility(straight({{1, 1, 0.1}, {6.5, 1, 0.1}}), FeasibilityParams{})
-                  .findings.empty());
-  // K*L and other mission-level faults come from validate_mission.
+  // A larger operating region takes the same point.
+  FeasibilityParams big = p;
+  big.limits.region.x_max_m = 20;
+  big.limits.region.y_max_m = 20;
+  EXPECT_TRUE(check_feasibility(straight({{1, 1, 0.1}, {6.5, 1, 0.1}}), big).findings.empty())
+      << dump(check_feasibility(straight({{1, 1, 0.1}, {6.5, 1, 0.1}}), big));
+  // K*L and other mission-level faults are validate_mission's, with the same check names.
   Mission bad_k = straight({{1, 1, 0.1}, {2, 1, 0.1}});
   bad_k.los_k = 0;
-  EXPECT_TRUE(has(check_feasibility(bad_k, p), -1, Severity::Error, "mission"));
+  EXPECT_TRUE(has(check_feasibility(bad_k, p), -1, Severity::Error, "los"));
+}
+
+// Every problem validate_mission(m, effective_limits(p)) refuses is an error of the report, and
+// a mission without errors passes it: the station's verdict is guidance's acceptance.
+bool agrees(const Mission& m, const FeasibilityParams& p) {
+  bool accepted = true;
+  try {
+    validate_mission(m, effective_limits(p));
+  } catch (const MissionError&) {
+    accepted = false;
+  }
+  return accepted == check_feasibility(m, p).feasible();
+}
+
+TEST(FeasibilityLimits, AbsurdLookaheadIsAnErrorNotFeasible) {
+  const FeasibilityParams p = bed_params();
+  Mission m = straight({{1, 1, 0.1}, {3, 1, 0.1}});
+  m.los_k = 1e-300;
+  m.vehicle_length_m = 1e-300;  // K*L = 0 in double: was "feasible"
+  const auto r = check_feasibility(m, p);
+  EXPECT_FALSE(r.feasible()) << dump(r);
+  EXPECT_TRUE(has(r, -1, Severity::Error, "los")) << dump(r);
+  EXPECT_TRUE(agrees(m, p));
+  m.los_k = 0.05;
+  m.vehicle_length_m = 0.9;  // 0.045 m, under the 0.05 m floor
+  EXPECT_TRUE(has(check_feasibility(m, p), -1, Severity::Error, "los"));
+  m.los_k = 1e6;  // K*L = 9e5 m: the LOS correction vanishes
+  EXPECT_TRUE(has(check_feasibility(m, p), -1, Severity::Error, "los"));
+  m.los_k = 1.0;
+  EXPECT_TRUE(check_feasibility(m, p).feasible());
+}
+
+TEST(FeasibilityLimits, WayPointFarOutsideTheRegionIsAnErrorAtItsWayPoint) {
+  const FeasibilityParams p = bed_params();
+  const Mission m = straight({{1, 1, 0.1}, {1e308, 1, 0.1}, {3, 2, 0.1}});
+  const auto r = check_feasibility(m, p);
+  EXPECT_FALSE(r.feasible()) << dump(r);
+  EXPECT_TRUE(has(r, 1, Severity::Error, "region")) << dump(r);
+  // Nothing computed from 1e308 leaks out as inf/nan findings at the neighbours.
+  for (const auto& f : r.findings) {
+    EXPECT_EQ(f.reason.find("nan"), std::string::npos) << to_string(f);
+    EXPECT_EQ(f.reason.find("inf"), std::string::npos) << to_string(f);
+  }
+  EXPECT_TRUE(agrees(m, p));
+  Mission start_out = straight({{1, 1, 0.1}, {3, 1, 0.1}});
+  start_out.start = Pose2{-2, 1, 0};
+  EXPECT_TRUE(has(check_feasibility(start_out, p), -1, Severity::Error, "region"));
+  EXPECT_TRUE(agrees(start_out, p));
+}
+
+TEST(FeasibilityLimits, SpeedTimeoutAndContinuePolicy) {
+  FeasibilityParams p = bed_params();
+  // Above the tracks' top speed (0.485 m/s) but under the 0.5 m/s cap: the model's error, and
+  // effective_limits makes validate_mission refuse it as well.
+  const Mission fast = straight({{1, 1, 0.1}, {3, 1, 0.49}, {5, 1, 0.1}});
+  EXPECT_TRUE(has(check_feasibility(fast, p), 1, Severity::Error, "speed"));
+  EXPECT_LT(effective_limits(p).max_speed_m_s, 0.49);
+  EXPECT_TRUE(agrees(fast, p));
+  Mission m = straight({{1, 1, 0.1}, {3, 1, 0.1}});
+  for (double t : {0.1, 61.0, 1e300}) {
+    m.link_loss_timeout_s = t;
+    EXPECT_TRUE(has(check_feasibility(m, p), -1, Severity::Error, "link_loss")) << t;
+    EXPECT_TRUE(agrees(m, p)) << t;
+  }
+  m.link_loss_timeout_s = 5;
+  m.link_loss = LinkLossPolicy::Continue;
+  EXPECT_TRUE(has(check_feasibility(m, p), -1, Severity::Error, "link_loss"));
+  EXPECT_TRUE(agrees(m, p));
+  p.limits.allow_link_loss_continue = true;
+  EXPECT_TRUE(check_feasibility(m, p).feasible()) << dump(check_feasibility(m, p));
+  EXPECT_TRUE(agrees(m, p));
+}
+
+TEST(FeasibilityLimits, TooManyWayPointsIsOneError) {
+  FeasibilityParams p = bed_params();
+  p.limits.max_waypoints = 50;
+  std::vector<Waypoint> w;
+  for (int i = 0; i < 51; ++i) w.push_back({1 + 0.08 * i, 1, 0.1});
+  const auto r = check_feasibility(straight(w), p);
+  EXPECT_EQ(r.errors(), 1u) << dump(r);
+  EXPECT_TRUE(has(r, -1, Severity::Error, "geometry")) << dump(r);
+  w.pop_back();
+  EXPECT_TRUE(check_feasibility(straight(w), p).feasible());
 }
 
 TEST(Feasibility, SoilTooStiffSidewaysCannotTurn) {

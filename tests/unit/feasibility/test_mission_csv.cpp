@@ -102,5 +102,34 @@ TEST(MissionCsv, LoadMissionFileDispatchesOnTheExtension) {
   std::remove(bad.c_str());
 }
 
+TEST(MissionCsv, TenThousandRowsParseAndOneMoreIsRefusedWithTheCount) {
+  auto rows = [](int n) {
+    std::string t = "x_m,y_m,speed_m_s\n";
+    for (int i = 0; i < n; ++i) t += std::to_string(0.5 + 1e-4 * i) + ",1.0,0.1\n";
+    return t;
+  };
+  EXPECT_EQ(parse_mission_csv(rows(10000), "m.csv", "m").waypoints.size(), 10000u);
+  // Line 10002 is the 10,001st row (line 1 is the header); comments are not counted.
+  const std::string e = error_of(rows(10001) + "# end\n");
+  EXPECT_NE(e.find("m.csv:10002: 10001 way points, more than the limit of 10000"),
+            std::string::npos)
+      << e;
+  const std::string e2 = error_of(rows(12000));
+  EXPECT_NE(e2.find("12000 way points, more than the limit of 10000"), std::string::npos) << e2;
+}
+
+TEST(MissionCsv, LimitsApplyToCsvAsToYaml) {
+  // The file parses and has the form, but way point 1 is outside the bed.
+  const Mission m = parse_mission_csv("1,1\n1e308,1\n", "m.csv", "m");
+  try {
+    validate_mission(m, MissionLimits{});
+    FAIL() << "accepted";
+  } catch (const MissionError& e) {
+    EXPECT_NE(std::string(e.what()).find("waypoint 1: (1e+308, 1) m is outside the operating"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace tp::guidance

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "guidance/mission.hpp"
+#include "params/params.hpp"
 
 namespace tg = tp::guidance;
 
@@ -253,4 +255,184 @@ TEST(ArcWaypoints, RejectsDegenerateArcs) {
   EXPECT_THROW(tg::arc_waypoints(0, 0, 1.0, 0, 0, 0.1, 0.1), tg::MissionError);
   EXPECT_THROW(tg::arc_waypoints(0, 0, 1.0, 0, 1, 0.0, 0.1), tg::MissionError);
   EXPECT_THROW(tg::arc_waypoints(0, std::nan(""), 1.0, 0, 1, 0.1, 0.1), tg::MissionError);
+}
+
+// --- Mission limits (validate_mission with MissionLimits) -----------------------------------
+
+namespace {
+
+std::string limit_reason(const tg::Mission& m, const tg::MissionLimits& l = {}) {
+  try {
+    tg::validate_mission(m, l);
+  } catch (const tg::MissionError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A line of n way points inside the bed, 0.1 mm apart (1 m long at 10,000).
+std::vector<tg::Waypoint> line(std::size_t n) {
+  std::vector<tg::Waypoint> w;
+  for (std::size_t i = 0; i < n; ++i) w.push_back({0.5 + 1e-4 * static_cast<double>(i), 1.0, 0.1});
+  return w;
+}
+
+std::string yaml_with(std::size_t n) {
+  std::string y = "id: big\nlos_k: 1\nvehicle_length_m: 0.9\nwaypoints:\n";
+  for (const auto& w : line(n)) {
+    y += "  - [" + std::to_string(w.x_m) + ", 1.0, 0.1]\n";
+  }
+  return y;
+}
+
+}  // namespace
+
+TEST(MissionLimits, DefaultsAreThePapersBedAndTheIssuesBounds) {
+  const tg::MissionLimits l;
+  EXPECT_EQ(l.max_waypoints, 10000);
+  EXPECT_DOUBLE_EQ(l.region.x_min_m, 0.0);
+  EXPECT_DOUBLE_EQ(l.region.x_max_m, 6.0);
+  EXPECT_DOUBLE_EQ(l.region.y_max_m, 3.7);
+  EXPECT_DOUBLE_EQ(l.min_lookahead_m, 0.05);
+  EXPECT_DOUBLE_EQ(l.min_link_loss_timeout_s, 0.5);
+  EXPECT_DOUBLE_EQ(l.max_link_loss_timeout_s, 60.0);
+  EXPECT_FALSE(l.allow_link_loss_continue);
+  EXPECT_NO_THROW(l.validate());
+  EXPECT_EQ(limit_reason(good()), "");
+}
+
+TEST(MissionLimits, WaypointOutsideTheRegionNamesItAndTheRegion) {
+  auto m = good();
+  m.waypoints[1].x_m = 1e308;
+  const auto r = limit_reason(m);
+  EXPECT_TRUE(has(r, "mission 'm1': waypoint 1: (1e+308, 1) m is outside the operating region"))
+      << r;
+  EXPECT_TRUE(has(r, "[0.00, 6.00] x [0.00, 3.70] m")) << r;
+  EXPECT_EQ(reason(m), "");  // the form alone does not know the region
+  m = good();
+  m.waypoints[2].y_m = -0.01;
+  EXPECT_TRUE(has(limit_reason(m), "waypoint 2: (3.5, -0.01) m is outside"));
+  m = good();
+  m.waypoints[0] = {6.0, 3.7, 0.1};  // the corner itself is inside
+  EXPECT_EQ(limit_reason(m), "");
+}
+
+TEST(MissionLimits, StartPoseOutsideTheRegion) {
+  auto m = good();
+  m.start = tg::Pose2{7.0, 1.0, 0.0};
+  EXPECT_TRUE(has(limit_reason(m), "start pose (7, 1) m is outside the operating region"));
+  m.start = tg::Pose2{0.5, 1.0, 0.0};
+  EXPECT_EQ(limit_reason(m), "");
+}
+
+TEST(MissionLimits, SpeedAboveTheLimit) {
+  auto m = good();
+  m.waypoints[1].speed_m_s = 0.6;
+  EXPECT_TRUE(has(limit_reason(m), "waypoint 1: speed_m_s 0.6 is above the limit 0.5 m/s"));
+  tg::MissionLimits l;
+  l.max_speed_m_s = 0.08;
+  EXPECT_TRUE(has(limit_reason(good(), l), "waypoint 0: speed_m_s 0.1 is above the limit 0.08"));
+}
+
+TEST(MissionLimits, LookaheadFloorAndCeiling) {
+  auto m = good();
+  m.los_k = 1e-300;
+  m.vehicle_length_m = 1e-300;  // the form accepts it: both factors positive
+  EXPECT_TRUE(has(limit_reason(m), "K*L")) << limit_reason(m);
+  m = good();
+  m.los_k = 0.05;  // 0.045 m
+  EXPECT_TRUE(has(limit_reason(m), "= 0.045 m is outside [0.05, 10] m")) << limit_reason(m);
+  EXPECT_EQ(reason(m), "");
+  m.los_k = 100;  // 90 m
+  EXPECT_TRUE(has(limit_reason(m), "= 90 m is outside")) << limit_reason(m);
+  m.los_k = 1e300;
+  m.vehicle_length_m = 1e300;  // the product overflows: not finite, for the form too
+  EXPECT_TRUE(has(reason(m), "K*L = 1e+300 * 1e+300 must be positive and finite")) << reason(m);
+}
+
+TEST(MissionLimits, LinkLossTimeoutRange) {
+  auto m = good();
+  for (double t : {0.49, 60.01, 1e300}) {
+    m.link_loss_timeout_s = t;
+    EXPECT_TRUE(has(limit_reason(m), "link_loss timeout_s")) << t;
+    EXPECT_TRUE(has(limit_reason(m), "is outside [0.5, 60] s")) << t << limit_reason(m);
+  }
+  for (double t : {0.5, 60.0}) {
+    m.link_loss_timeout_s = t;
+    EXPECT_EQ(limit_reason(m), "") << t;
+  }
+}
+
+TEST(MissionLimits, ContinuePolicyNeedsTheOperatorsFlag) {
+  auto m = good();
+  m.link_loss = tg::LinkLossPolicy::Continue;
+  EXPECT_TRUE(has(limit_reason(m), "link_loss policy 'continue'"));
+  EXPECT_TRUE(has(limit_reason(m), "--allow-link-loss-continue"));
+  EXPECT_EQ(reason(m), "");
+  tg::MissionLimits l;
+  l.allow_link_loss_continue = true;
+  EXPECT_EQ(limit_reason(m, l), "");
+}
+
+TEST(MissionLimits, WaypointCount) {
+  auto m = good();
+  m.waypoints = line(10000);
+  EXPECT_EQ(limit_reason(m), "");
+  m.waypoints = line(10001);
+  EXPECT_TRUE(has(limit_reason(m), "has 10001 way points, more than the limit of 10000"))
+      << limit_reason(m);
+  EXPECT_TRUE(has(reason(m), "has 10001 way points, more than the limit of 10000"));
+  tg::MissionLimits l;
+  l.max_waypoints = 100;
+  m.waypoints = line(101);
+  EXPECT_TRUE(has(limit_reason(m, l), "has 101 way points, more than the limit of 100"));
+}
+
+TEST(MissionLimits, FirstProblemInWaypointOrderAndAllListed) {
+  auto m = good();
+  m.waypoints[2].x_m = 9;             // region
+  m.waypoints[1].speed_m_s = 0.7;     // speed, earlier
+  m.link_loss = tg::LinkLossPolicy::Continue;
+  EXPECT_TRUE(has(limit_reason(m), "waypoint 1: speed_m_s 0.7"));
+  const auto all = tg::mission_problems(m, tg::MissionLimits{});
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all[0].waypoint, 1);
+  EXPECT_EQ(all[0].check, "speed");
+  EXPECT_EQ(all[1].waypoint, 2);
+  EXPECT_EQ(all[1].check, "region");
+  EXPECT_EQ(all[2].waypoint, -1);
+  EXPECT_EQ(all[2].check, "link_loss");
+}
+
+TEST(MissionLimits, DeclaredOnceWithBoundsAndValidated) {
+  tp::params::Registry r;
+  tg::MissionLimits l;
+  l.declare(r);
+  for (const char* name :
+       {"mission.max_waypoints", "mission.max_speed_m_s", "mission.min_lookahead_m",
+        "mission.max_lookahead_m", "mission.min_link_loss_timeout_s",
+        "mission.max_link_loss_timeout_s", "mission.allow_link_loss_continue", "region.x_min_m",
+        "region.x_max_m", "region.y_min_m", "region.y_max_m"}) {
+    EXPECT_TRUE(r.has(name)) << name;
+  }
+  EXPECT_THROW(r.set("mission.max_waypoints", "10001"), tp::params::ParamError);
+  r.set("mission.allow_link_loss_continue", "true");
+  EXPECT_TRUE(l.allow_link_loss_continue);
+  r.set("region.x_max_m", "20");
+  EXPECT_DOUBLE_EQ(l.region.x_max_m, 20.0);
+  r.set("mission.min_link_loss_timeout_s", "90");
+  EXPECT_THROW(l.validate(), tp::params::ParamError);  // min above max
+  // Without a region prefix the caller declares the region itself.
+  tp::params::Registry r2;
+  tg::MissionLimits l2;
+  l2.declare(r2, "guidance.mission.", "");
+  EXPECT_TRUE(r2.has("guidance.mission.max_waypoints"));
+  EXPECT_FALSE(r2.has("region.x_min_m"));
+}
+
+TEST(MissionYamlLimits, TenThousandWaypointsParseAndOneMoreIsRefusedWithTheCount) {
+  const auto ok = tg::parse_mission_yaml(yaml_with(10000), "big.yaml");
+  EXPECT_EQ(ok.waypoints.size(), 10000u);
+  const auto r = parse_reason(yaml_with(10001));
+  EXPECT_TRUE(has(r, "10001 way points, more than the limit of 10000")) << r;
 }

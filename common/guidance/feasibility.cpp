@@ -188,8 +188,8 @@ FeasibilityReport check_feasibility(const Mission& m, const FeasibilityParams& p
     cx.add(pr.waypoint, Severity::Error, pr.check.c_str(), pr.reason);
     if (pr.waypoint >= 0) bad[static_cast<std::size_t>(pr.waypoint)] = true;
   }
-  if (w.size() > std::min<std::size_t>(kMaxMissionWaypoints,
-                                       static_cast<std::size_t>(lim.max_waypoints))) {
+  if (w.size() >
+      std::min<std::size_t>(kMaxMissionWaypoints, static_cast<std::size_t>(lim.max_waypoints))) {
     return report;  // too long to look at further (mission_problems did not either)
   }
   const int n = static_cast<int>(w.size());

@@ -94,8 +94,8 @@ struct FeasibilityParams {
   /// (MissionLimits::declare). Its max_speed_m_s is the operator's cap; the tracks' own top speed
   /// applies as well (effective_limits).
   MissionLimits limits;
-  double min_speed_m_s = 0.02;         ///< guidance.min_speed_m_s [m/s]
-  double tangent_blend_m = 0.3;        ///< guidance.tangent_blend_m [m]
+  double min_speed_m_s = 0.02;   ///< guidance.min_speed_m_s [m/s]
+  double tangent_blend_m = 0.3;  ///< guidance.tangent_blend_m [m]
   std::string corner_model = "fillet";
   double min_fillet_radius_m =
       0.1;  ///< guidance.min_fillet_radius_m [m]  ///< guidance.corner_model: "fillet" or "blend"

@@ -59,7 +59,8 @@ std::vector<MissionProblem> problems(const Mission& m, const MissionLimits* lim)
             std::to_string(cap) + (lim ? " (mission.max_waypoints)" : " (the Mission topic's)"));
     return out;
   }
-  if (lim && m.start && finite_pose(*m.start) && !lim->region.contains(m.start->x_m, m.start->y_m)) {
+  if (lim && m.start && finite_pose(*m.start) &&
+      !lim->region.contains(m.start->x_m, m.start->y_m)) {
     add(-1, "region",
         "start pose (" + num(m.start->x_m) + ", " + num(m.start->y_m) +
             ") m is outside the operating region " + lim->region.describe());
@@ -160,8 +161,8 @@ void MissionLimits::validate() const {
           "mission: max_waypoints must be in [2, " + std::to_string(kMaxMissionWaypoints) + "]");
   require(std::isfinite(max_speed_m_s) && max_speed_m_s > 0,
           "mission: max_speed_m_s must be finite and > 0");
-  require(std::isfinite(min_lookahead_m) && min_lookahead_m > 0 &&
-              std::isfinite(max_lookahead_m) && min_lookahead_m <= max_lookahead_m,
+  require(std::isfinite(min_lookahead_m) && min_lookahead_m > 0 && std::isfinite(max_lookahead_m) &&
+              min_lookahead_m <= max_lookahead_m,
           "mission: need 0 < min_lookahead_m <= max_lookahead_m");
   require(std::isfinite(min_link_loss_timeout_s) && min_link_loss_timeout_s > 0 &&
               std::isfinite(max_link_loss_timeout_s) &&

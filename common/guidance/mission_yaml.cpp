@@ -124,8 +124,8 @@ class Reader {
       fail(wps, "waypoints must be a list of [x_m, y_m, speed_m_s]");
     }
     if (wps.size() > kMaxMissionWaypoints) {
-      fail(wps, "waypoints: " + std::to_string(wps.size()) + " way points, more than the limit of " +
-                    std::to_string(kMaxMissionWaypoints));
+      fail(wps, "waypoints: " + std::to_string(wps.size()) +
+                    " way points, more than the limit of " + std::to_string(kMaxMissionWaypoints));
     }
     m.waypoints.reserve(wps.size());
     for (std::size_t i = 0; i < wps.size(); ++i) {

@@ -36,8 +36,8 @@ std::pair<double, double> OperatingRegion::clamp(double x, double y) const {
 
 std::string OperatingRegion::describe() const {
   std::ostringstream s;
-  s << std::fixed << std::setprecision(2) << "[" << x_min_m << ", " << x_max_m << "] x ["
-    << y_min_m << ", " << y_max_m << "] m";
+  s << std::fixed << std::setprecision(2) << "[" << x_min_m << ", " << x_max_m << "] x [" << y_min_m
+    << ", " << y_max_m << "] m";
   return s.str();
 }
 
@@ -52,12 +52,12 @@ void OperatingRegion::declare(tp::params::Registry& r, const std::string& p) {
 }
 
 void OperatingRegion::validate() const {
-  tp::params::require(std::isfinite(x_min_m) && std::isfinite(x_max_m) &&
-                          std::isfinite(y_min_m) && std::isfinite(y_max_m),
+  tp::params::require(std::isfinite(x_min_m) && std::isfinite(x_max_m) && std::isfinite(y_min_m) &&
+                          std::isfinite(y_max_m),
                       "region: bounds must be finite");
-  tp::params::require(x_max_m > x_min_m && y_max_m > y_min_m,
-                      "region: x_max_m must exceed x_min_m and y_max_m exceed y_min_m (" +
-                          describe() + ")");
+  tp::params::require(
+      x_max_m > x_min_m && y_max_m > y_min_m,
+      "region: x_max_m must exceed x_min_m and y_max_m exceed y_min_m (" + describe() + ")");
 }
 
 }  // namespace tp::guidance

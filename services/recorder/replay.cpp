@@ -30,9 +30,9 @@ bool is_command_topic(const std::string& topic, const std::string& recorded_qos_
   return commanding(recorded_qos_class);
 }
 
-TopicSelection select_replay_topics(const std::vector<std::pair<std::string, std::string>>& recorded,
-                                    const std::vector<std::string>& requested,
-                                    bool include_commands) {
+TopicSelection select_replay_topics(
+    const std::vector<std::pair<std::string, std::string>>& recorded,
+    const std::vector<std::string>& requested, bool include_commands) {
   std::set<std::string> wanted(requested.begin(), requested.end());
   for (const auto& name : wanted) {
     bool found = false;
@@ -40,8 +40,8 @@ TopicSelection select_replay_topics(const std::vector<std::pair<std::string, std
       if (n != name) continue;
       found = true;
       if (!include_commands && is_command_topic(n, qos))
-        throw std::invalid_argument("topic '" + name +
-                                    "' commands the vehicle; replaying it needs --include-commands");
+        throw std::invalid_argument(
+            "topic '" + name + "' commands the vehicle; replaying it needs --include-commands");
     }
     if (!found) throw std::invalid_argument("topic '" + name + "' was not recorded");
   }

@@ -41,9 +41,9 @@ struct TopicSelection {
 /// without command and mission topics unless `include_commands`. Throws std::invalid_argument
 /// when `requested` names a topic that was not recorded, or a command/mission topic without
 /// include_commands.
-TopicSelection select_replay_topics(const std::vector<std::pair<std::string, std::string>>& recorded,
-                                    const std::vector<std::string>& requested,
-                                    bool include_commands);
+TopicSelection select_replay_topics(
+    const std::vector<std::pair<std::string, std::string>>& recorded,
+    const std::vector<std::string>& requested, bool include_commands);
 
 /// Empty when tp-replay may write to a domain; else why not (exit code 2). `domain` unset: not
 /// given on the command line (the replay has no default domain).

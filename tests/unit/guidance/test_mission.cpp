@@ -390,8 +390,8 @@ TEST(MissionLimits, WaypointCount) {
 
 TEST(MissionLimits, FirstProblemInWaypointOrderAndAllListed) {
   auto m = good();
-  m.waypoints[2].x_m = 9;             // region
-  m.waypoints[1].speed_m_s = 0.7;     // speed, earlier
+  m.waypoints[2].x_m = 9;          // region
+  m.waypoints[1].speed_m_s = 0.7;  // speed, earlier
   m.link_loss = tg::LinkLossPolicy::Continue;
   EXPECT_TRUE(has(limit_reason(m), "waypoint 1: speed_m_s 0.7"));
   const auto all = tg::mission_problems(m, tg::MissionLimits{});

@@ -1,6 +1,5 @@
 #include "station/web.hpp"
 
-#include <CLI/CLI.hpp>
 #include <httplib.h>
 #include <unistd.h>
 
@@ -19,73 +18,25 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bus/bus_clock.hpp"
 #include "bus/mission_convert.hpp"
 #include "bus/topics.hpp"
-#include "math/angle.hpp"
 #include "station/web/guard.hpp"
+#include "station/web/view.hpp"
 
 namespace tp::station {
 
 namespace msg = tp::msg;
 using json = nlohmann::json;
-using Steady = std::chrono::steady_clock;
-using web::FieldCheck;
-using L = web::FieldLimits;
-
-void WebParams::declare(tp::params::Registry& r, const std::string& p) {
-  r.add(p + "bed_length_m", &bed_length_m, "m", 0, 1000,
-        "bed extent along world x drawn on the web map (the paper's bin: 6.0 m); 0: fit the "
-        "mission")
-      .add(p + "bed_width_m", &bed_width_m, "m", 0, 1000,
-           "bed extent along world y drawn on the web map (the paper's bin: 3.7 m); 0: fit the "
-           "mission")
-      .add(p + "trail_points", &trail_points, "-", 10, 100000,
-           "vehicle poses kept in the web map's trail (oldest dropped)")
-      .add(p + "trail_spacing_m", &trail_spacing_m, "m", 0.001, 1.0,
-           "a trail point every this much travel")
-      .add(p + "trail_period_s", &trail_period_s, "s", 0.01, 60,
-           "or this much bus time while moving, whichever comes first")
-      .add(p + "history_s", &history_s, "s", 5, 36000,
-           "bus time of tracking-error history kept for the web chart")
-      .add(p + "history_period_s", &history_period_s, "s", 0.01, 10,
-           "bus time between tracking-error history samples")
-      .add(p + "page_poll_hz", &page_poll_hz, "Hz", 0.2, 20,
-           "how often the web page asks for the state")
-      .add(p + "stale_s", &stale_s, "s", 0.2, 600,
-           "wall time without a sample after which the web page shows data as stale")
-      .add(p + "auth_file", &auth_file,
-           "credentials for the web page, one per line: 'user:password' (HTTP Basic) or a token "
-           "(Authorization: Bearer TOKEN, or the Basic password with any user); '#' comments; "
-           "mode 600; required when --bind is not a loopback address; empty: none")
-      .add(p + "allowed_hosts", &allowed_hosts,
-           "further names the web page is reached by (Host header, 'name' or 'name:port', "
-           "comma-separated); the bound address, localhost and 127.0.0.1 always are")
-      .add(p + "future_tolerance_s", &future_tolerance_s, "s", 0.1, 3600,
-           "a sample stamped further ahead of the station's clock is rejected and counted")
-      .add(p + "max_request_kib", &max_request_kib, "KiB", 1, 65536,
-           "largest HTTP request body (413 beyond it)")
-      .add(p + "io_timeout_s", &io_timeout_s, "s", 0.5, 60,
-           "HTTP socket read and write timeout");
-}
-
-void WebParams::validate() const {
-  tp::params::require((bed_length_m == 0) == (bed_width_m == 0),
-                      "station.web: bed_length_m and bed_width_m are both set or both 0 (fit the "
-                      "mission)");
-  if (!auth_file.empty()) {
-    try {
-      web::load_auth_file(auth_file);
-    } catch (const std::exception& e) {
-      throw tp::params::ParamError(std::string("station.web.auth_file: ") + e.what());
-    }
-  }
-}
-
-void add_web_options(CLI::App& sub, WebParams& p) {
-  sub.add_option("--auth-file", p.auth_file,
-                 "credentials for the web page (station.web.auth_file): lines 'user:password' "
-                 "(HTTP Basic) or a token (Bearer); mode 600; required off loopback");
-}
+using web::check;
+using web::heading_error;
+using web::HealthSeen;
+using web::MissionPtr;
+using web::Rejects;
+using web::Snapshot;
+using web::Steady;
+using web::text;
+using web::Trail;
 
 namespace {
 
@@ -96,148 +47,12 @@ const std::map<std::string, std::uint8_t>& command_names() {
   return names;
 }
 
-constexpr std::size_t kMaxPending = 4;      ///< commands and uploads waiting for an answer
-constexpr std::size_t kMaxAnswers = 16;     ///< answers kept for the page
-constexpr std::size_t kMaxServices = 64;    ///< Health keys kept (a forger could make more)
-constexpr std::size_t kMaxMissions = 16;    ///< Mission ids kept
-constexpr std::size_t kMaxErrors = 50000;   ///< error history samples, whatever the parameters
-constexpr std::size_t kMaxLogged = 200;     ///< once-per-reason log lines
-constexpr std::size_t kText = 256;          ///< bytes kept of a string from the bus
-
-std::string text(const std::string& s) {
-  return web::sanitize_text(s, kText);
-}
-
-double wall_age(Steady::time_point t, Steady::time_point now) {
-  return std::chrono::duration<double>(now - t).count();
-}
-
-/// JSON number, or null when not finite (JSON has no NaN).
-json num(double v) {
-  return std::isfinite(v) ? json(v) : json(nullptr);
-}
-
-json mission_json(const tp::guidance::Mission& m) {
-  json wps = json::array();
-  for (const auto& w : m.waypoints) wps.push_back({num(w.x_m), num(w.y_m), num(w.speed_m_s)});
-  json j{{"id", text(m.id)},
-         {"description", web::sanitize_text(m.description, 1024)},
-         {"waypoints", wps},
-         {"lookahead_m", num(m.lookahead_m())},
-         {"vehicle_length_m", num(m.vehicle_length_m)},
-         {"accept_radius_m", num(m.accept_radius_m)}};
-  if (m.start) j["start"] = {num(m.start->x_m), num(m.start->y_m), num(m.start->yaw_rad)};
-  return j;
-}
-
-/// Desired heading minus the navigation heading, wrapped; NaN when guidance does not steer.
-double heading_error(const std::optional<msg::GuidanceReference>& ref,
-                     const std::optional<msg::NavState>& nav) {
-  if (!ref || !nav || !ref->active()) return std::nan("");
-  return tp::math::wrap_angle_rad(ref->heading_rad() - nav->pose().yaw_rad());
-}
-
-/// A decimated, bounded trail of (x, y) points.
-class Trail {
- public:
-  void add(double x, double y, time::Nanos t, const WebParams& p) {
-    if (!std::isfinite(x) || !std::isfinite(y)) return;
-    if (!pts_.empty()) {
-      const double d = std::hypot(x - pts_.back()[0], y - pts_.back()[1]);
-      const double dt = time::to_seconds(t - last_t_);
-      if (t < last_t_) {
-        pts_.clear();  // the bus clock went back: a new simulation
-      } else if (d < p.trail_spacing_m && !(dt >= p.trail_period_s && d > 1e-3)) {
-        return;
-      }
-    }
-    pts_.push_back({x, y});
-    last_t_ = t;
-    while (static_cast<int>(pts_.size()) > p.trail_points) pts_.pop_front();
-  }
-  void clear() { pts_.clear(); }
-  std::vector<std::array<double, 2>> copy() const { return {pts_.begin(), pts_.end()}; }
-
- private:
-  std::deque<std::array<double, 2>> pts_;
-  time::Nanos last_t_ = 0;
-};
-
-json trail_json(const std::vector<std::array<double, 2>>& pts) {
-  json a = json::array();
-  for (const auto& q : pts)
-    a.push_back({std::round(q[0] * 1e4) / 1e4, std::round(q[1] * 1e4) / 1e4});
-  return a;
-}
-
-// --- the checks of every topic the page reads: a sample failing one is rejected and counted --
-std::string check(const msg::NavState& n, time::Nanos now, double future_s) {
-  FieldCheck c;
-  c.stamp(n.hdr().stamp_ns(), now, future_s)
-      .finite("pose.x_m", n.pose().x_m(), L::kCoord_m)
-      .finite("pose.y_m", n.pose().y_m(), L::kCoord_m)
-      .angle("pose.yaw_rad", n.pose().yaw_rad())
-      .finite("speed_m_s", n.speed_m_s(), L::kSpeed_m_s)
-      .finite("yaw_rate_rad_s", n.yaw_rate_rad_s(), L::kRate_rad_s)
-      .finite("slip_left", n.slip_left(), L::kSlip)
-      .finite("slip_right", n.slip_right(), L::kSlip)
-      .finite("since_fix_s", n.since_fix_s(), L::kAge_s);
-  return c.why();
-}
-
-std::string check(const msg::PlantTruth& t, time::Nanos now, double future_s) {
-  FieldCheck c;
-  c.stamp(t.hdr().stamp_ns(), now, future_s)
-      .finite("pose.x_m", t.pose().x_m(), L::kCoord_m)
-      .finite("pose.y_m", t.pose().y_m(), L::kCoord_m)
-      .angle("pose.yaw_rad", t.pose().yaw_rad());
-  return c.why();
-}
-
-std::string check(const msg::GuidanceReference& r, time::Nanos now, double future_s) {
-  FieldCheck c;
-  c.stamp(r.hdr().stamp_ns(), now, future_s)
-      .finite("speed_m_s", r.speed_m_s(), L::kSpeed_m_s)
-      .angle("heading_rad", r.heading_rad())
-      .finite("heading_rate_rad_s", r.heading_rate_rad_s(), L::kRate_rad_s);
-  return c.why();
-}
-
-std::string check(const msg::PathStatus& s, time::Nanos now, double future_s) {
-  FieldCheck c;
-  c.stamp(s.hdr().stamp_ns(), now, future_s)
-      .require(std::string(bus::mission_state_name(s.state())) != "unknown",
-               "unknown state " + std::to_string(s.state()))
-      .within("progress", s.progress(), 0.0, 1.0)
-      .within("remaining_m", s.remaining_m(), 0.0, L::kLength_m)
-      .finite("along_track_m", s.along_track_m(), L::kLength_m)
-      .finite("cross_track_m", s.cross_track_m(), L::kCoord_m)
-      .finite("los_point.x_m", s.los_point().x_m(), L::kCoord_m)
-      .finite("los_point.y_m", s.los_point().y_m(), L::kCoord_m);
-  return c.why();
-}
-
-std::string check(const msg::Health& h, time::Nanos now, double future_s) {
-  FieldCheck c;
-  c.stamp(h.hdr().stamp_ns(), now, future_s)
-      .require(std::string(bus::health_name(h.state())) != "unknown",
-               "unknown health state " + std::to_string(h.state()))
-      .require(!text(h.service().to_string()).empty(), "empty service name");
-  return c.why();
-}
-
-std::string check(const msg::Mission& m, time::Nanos now, double future_s) {
-  FieldCheck c;
-  c.stamp(m.hdr().stamp_ns(), now, future_s)
-      .require(!text(m.mission_id().to_string()).empty(), "empty mission_id");
-  for (const auto& w : m.waypoints()) {
-    c.finite("waypoint x_m", w.x_m(), L::kCoord_m)
-        .finite("waypoint y_m", w.y_m(), L::kCoord_m)
-        .finite("waypoint speed_m_s", w.speed_m_s(), L::kSpeed_m_s);
-    if (!c.ok()) break;
-  }
-  return c.why();
-}
+constexpr std::size_t kMaxPending = 4;     ///< commands and uploads waiting for an answer
+constexpr std::size_t kMaxAnswers = 16;    ///< answers kept for the page
+constexpr std::size_t kMaxServices = 64;   ///< Health keys kept (a forger could make more)
+constexpr std::size_t kMaxMissions = 16;   ///< Mission ids kept
+constexpr std::size_t kMaxErrors = 50000;  ///< error history samples, whatever the parameters
+constexpr std::size_t kMaxLogged = 200;    ///< once-per-reason log lines
 
 }  // namespace
 
@@ -251,6 +66,7 @@ struct WebServer::Impl {
   // Writers are used by the HTTP workers and the bus thread: under `pub_m`, never under `m`.
   std::mutex pub_m;
   std::unique_ptr<bus::Writer<msg::MissionCommand>> cmd_w;
+  bus::VehicleTime vehicle_time;  ///< the vehicle's clock, for stamping commands
   std::unique_ptr<bus::Writer<msg::Mission>> mission_w;
   std::unique_ptr<bus::Reader<msg::PathStatus>> status_r;
   std::unique_ptr<bus::Reader<msg::Health>> health_r;
@@ -259,27 +75,18 @@ struct WebServer::Impl {
   std::unique_ptr<bus::Reader<msg::PlantTruth>> truth_r;
   std::unique_ptr<bus::Reader<msg::Mission>> mission_r;
 
-  using MissionPtr = std::shared_ptr<const tp::guidance::Mission>;
-  struct HealthSeen {
-    msg::Health h;
-    Steady::time_point wall;
-  };
   struct BusMission {
     MissionPtr m;
     std::string error;  ///< why it does not parse (guidance rejects it too)
     std::uint64_t order = 0;
   };
-  struct Rejects {
-    std::uint64_t count = 0, other_vehicle = 0;
-    std::string reason;  ///< of the last one
-  };
   /// A command or upload sent, waiting for the vehicle's answer.
   struct Pending {
-    std::string name;           ///< "arm", ..., "upload"
-    std::uint32_t command_id;   ///< 0 for an upload
-    std::string mission_id;     ///< upload: the mission sent
-    std::uint64_t after_gen;    ///< upload: count statuses from this generation on
-    std::uint64_t seq;          ///< numbers the answer for the page
+    std::string name;          ///< "arm", ..., "upload"
+    std::uint32_t command_id;  ///< 0 for an upload
+    std::string mission_id;    ///< upload: the mission sent
+    std::uint64_t after_gen;   ///< upload: count statuses from this generation on
+    std::uint64_t seq;         ///< numbers the answer for the page
     Steady::time_point deadline;
   };
 
@@ -333,9 +140,9 @@ struct WebServer::Impl {
         b.reader<msg::GuidanceReference>(bus::topic::kGuidanceReference, bus::qos::kState, false);
     truth_r = b.reader<msg::PlantTruth>(bus::topic::kPlantTruth, bus::qos::kState, false);
     mission_r = b.reader<msg::Mission>(bus::topic::kMission, bus::qos::kMission, false);
-    for (const char* t : {bus::topic::kNavState, bus::topic::kPlantTruth,
-                          bus::topic::kGuidanceReference, bus::topic::kPathStatus,
-                          bus::topic::kHealth, bus::topic::kMission})
+    for (const char* t :
+         {bus::topic::kNavState, bus::topic::kPlantTruth, bus::topic::kGuidanceReference,
+          bus::topic::kPathStatus, bus::topic::kHealth, bus::topic::kMission})
       rejected[t];
   }
 
@@ -356,7 +163,8 @@ struct WebServer::Impl {
     c.mission_id("");
     c.command_id(id);
     std::lock_guard<std::mutex> lk(pub_m);
-    return cmd_w->publish(c, std::max<time::Nanos>(ctx.clock.now(), 0));
+    // Stamped with the issue time on the vehicle's clock: guidance and motor_io expire it.
+    return cmd_w->publish(c, vehicle_time.now(ctx.clock));
   }
 
   // --- bus thread ---------------------------------------------------------------------------
@@ -393,6 +201,9 @@ struct WebServer::Impl {
     auto truths = truth_r->take();
     auto refs = ref_r->take();
     auto statuses = status_r->take();
+    for (const auto& st : statuses) {
+      if (st.vehicle_id().to_string() == ctx.bus.vehicle_id()) vehicle_time.heard(st.hdr().stamp_ns());
+    }
     auto healths = health_r->take();
     auto missions = mission_r->take();
     const time::Nanos now = ctx.clock.now();
@@ -416,8 +227,7 @@ struct WebServer::Impl {
     {
       std::lock_guard<std::mutex> lk(m);
       for (auto& n : navs) {
-        if (!admit(bus::topic::kNavState, n.vehicle_id().to_string(), check(n, now, fut)))
-          continue;
+        if (!admit(bus::topic::kNavState, n.vehicle_id().to_string(), check(n, now, fut))) continue;
         nav = n;
         nav_wall = wall;
         trail.add(n.pose().x_m(), n.pose().y_m(), n.hdr().stamp_ns(), wp);
@@ -564,28 +374,6 @@ struct WebServer::Impl {
   }
 
   // --- HTTP side ----------------------------------------------------------------------------
-  /// What /api/state shows, copied under `m` (a few copies and pointer copies), so the JSON is
-  /// built without the lock.
-  struct Snapshot {
-    Steady::time_point wall;
-    time::Nanos now = -1;
-    std::optional<msg::NavState> nav;
-    Steady::time_point nav_wall;
-    std::optional<msg::PlantTruth> truth;
-    Steady::time_point truth_wall;
-    std::optional<msg::GuidanceReference> ref;
-    std::optional<msg::PathStatus> status;
-    Steady::time_point status_wall;
-    std::vector<std::pair<std::string, HealthSeen>> health;
-    MissionPtr mission;
-    std::string mission_source;
-    std::vector<std::array<double, 2>> trail, truth_trail;
-    std::vector<std::array<double, 3>> errors;
-    std::map<std::string, Rejects> rejected;
-    std::map<std::string, std::uint64_t> refused_requests;
-    json last_answer, answers;
-    bool can_upload = false;
-  };
 
   /// Under `m`. The mission the page draws: the one the vehicle has loaded, else the newest on
   /// the bus, else the --mission file.
@@ -609,6 +397,8 @@ struct WebServer::Impl {
 
   Snapshot snapshot() {
     Snapshot s;
+    s.vehicle_id = ctx.bus.vehicle_id();
+    s.domain = ctx.bus.domain_id();
     std::lock_guard<std::mutex> lk(m);
     s.wall = Steady::now();
     s.now = ctx.clock.now();
@@ -632,118 +422,11 @@ struct WebServer::Impl {
     return s;
   }
 
-  json state_json() {
-    const Snapshot s = snapshot();
-    const auto wall = s.wall;
-    json j;
-    j["vehicle_id"] = text(ctx.bus.vehicle_id());
-    j["domain"] = ctx.bus.domain_id();
-    j["bus_time_s"] = s.now >= 0 ? json(time::to_seconds(s.now)) : json(nullptr);
-    j["poll_ms"] = static_cast<int>(1000.0 / wp.page_poll_hz);
-    j["stale_s"] = wp.stale_s;
-    if (s.mission) {
-      j["mission"] = mission_json(*s.mission);
-      j["mission"]["source"] = s.mission_source;
-      j["mission"]["loaded"] =
-          s.status && text(s.status->mission_id().to_string()) == text(s.mission->id);
-    } else {
-      j["mission"] = nullptr;
-    }
-    if (wp.bed_length_m > 0) {
-      j["bed"] = {{"length_m", wp.bed_length_m}, {"width_m", wp.bed_width_m}, {"source", "config"}};
-    } else {
-      j["bed"] = {{"source", "mission"}};  // the page fits the mission's extent
-    }
-    if (s.nav) {
-      const auto& p = s.nav->pose();
-      j["nav"] = {{"x_m", num(p.x_m())},
-                  {"y_m", num(p.y_m())},
-                  {"yaw_rad", num(tp::math::wrap_angle_rad(p.yaw_rad()))},
-                  {"speed_m_s", num(s.nav->speed_m_s())},
-                  {"yaw_rate_rad_s", num(s.nav->yaw_rate_rad_s())},
-                  {"slip_left", num(s.nav->slip_left())},
-                  {"slip_right", num(s.nav->slip_right())},
-                  {"since_fix_s", num(s.nav->since_fix_s())},
-                  {"valid", s.nav->valid()},
-                  {"stamp_s", time::to_seconds(s.nav->hdr().stamp_ns())},
-                  {"wall_age_s", wall_age(s.nav_wall, wall)}};
-    } else {
-      j["nav"] = nullptr;
-    }
-    if (s.truth) {
-      const auto& p = s.truth->pose();
-      j["truth"] = {{"x_m", num(p.x_m())},
-                    {"y_m", num(p.y_m())},
-                    {"yaw_rad", num(tp::math::wrap_angle_rad(p.yaw_rad()))},
-                    {"stamp_s", time::to_seconds(s.truth->hdr().stamp_ns())},
-                    {"wall_age_s", wall_age(s.truth_wall, wall)}};
-    } else {
-      j["truth"] = nullptr;
-    }
-    if (s.status) {
-      const auto& st = *s.status;
-      json eta = nullptr;
-      if (st.state() == msg::MS_RUNNING) {
-        double v = s.ref && s.ref->active() ? s.ref->speed_m_s() : 0.0;
-        if (v < 1e-3 && s.nav) v = std::abs(s.nav->speed_m_s());
-        if (v > 1e-3) eta = num(st.remaining_m() / v);
-      }
-      j["status"] = {{"mission_id", text(st.mission_id().to_string())},
-                     {"state", bus::mission_state_name(st.state())},
-                     {"state_code", st.state()},
-                     {"segment", st.segment()},
-                     {"progress", num(st.progress())},
-                     {"remaining_m", num(st.remaining_m())},
-                     {"along_track_m", num(st.along_track_m())},
-                     {"cross_track_m", num(st.cross_track_m())},
-                     {"heading_error_rad", num(heading_error(s.ref, s.nav))},
-                     {"los", {num(st.los_point().x_m()), num(st.los_point().y_m())}},
-                     {"eta_s", eta},
-                     {"last_command_id", st.last_command_id()},
-                     {"last_command_accepted", st.last_command_accepted()},
-                     {"reason", text(st.reason().to_string())},
-                     {"stamp_s", time::to_seconds(st.hdr().stamp_ns())},
-                     {"wall_age_s", wall_age(s.status_wall, wall)}};
-      j["link"] = {{"ok", wall_age(s.status_wall, wall) <= sp.link_timeout_s},
-                   {"silent_s", wall_age(s.status_wall, wall)}};
-    } else {
-      j["status"] = nullptr;
-      j["link"] = {{"ok", false}, {"silent_s", nullptr}};
-    }
-    json hl = json::array();
-    for (const auto& [name, hs] : s.health) {
-      hl.push_back({{"service", name},
-                    {"state", bus::health_name(hs.h.state())},
-                    {"error", text(hs.h.last_error().to_string())},
-                    {"steps", hs.h.steps()},
-                    {"stamp_s", time::to_seconds(hs.h.hdr().stamp_ns())},
-                    {"wall_age_s", wall_age(hs.wall, wall)},
-                    {"stale", wall_age(hs.wall, wall) > wp.stale_s}});
-    }
-    j["health"] = hl;
-    j["trail"] = trail_json(s.trail);
-    j["truth_trail"] = trail_json(s.truth_trail);
-    json e = json::array();
-    for (const auto& q : s.errors) e.push_back({q[0], num(q[1]), num(q[2])});
-    j["errors"] = e;
-    json rej = json::object();
-    for (const auto& [topic, r] : s.rejected)
-      rej[topic] = {{"count", r.count}, {"reason", r.reason}, {"other_vehicle", r.other_vehicle}};
-    j["rejected"] = rej;
-    j["refused_requests"] = s.refused_requests;
-    j["last_answer"] = s.last_answer;
-    j["answers"] = s.answers;
-    j["commands"] = {"arm", "start", "pause", "resume", "abort", "disarm"};
-    j["can_upload"] = s.can_upload;
-    return j;
-  }
-
   static void reply(httplib::Response& res, int code, const json& body) {
     res.status = code;
     res.set_header("Cache-Control", "no-store");
     // Every string in it is sanitised already; replace, so that a dump can never throw.
-    res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace),
-                    "application/json");
+    res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
   }
 
   static std::optional<std::string> header(const httplib::Request& req, const char* name) {
@@ -869,7 +552,8 @@ struct WebServer::Impl {
   }
 
   /// A POST handler behind the guard; its body, when there is one, must be JSON.
-  httplib::Server::Handler guarded(std::function<void(const httplib::Request&, httplib::Response&)> fn) {
+  httplib::Server::Handler guarded(
+      const std::function<void(const httplib::Request&, httplib::Response&)>& fn) {
     return [this, fn](const httplib::Request& req, httplib::Response& res) {
       if (refused(req, res)) return;
       if (!req.body.empty() && json::parse(req.body, nullptr, false).is_discarded()) {
@@ -916,7 +600,7 @@ struct WebServer::Impl {
             {{"token", guard->token()}, {"header", "X-TP-Token"}, {"auth", guard->auth_enabled()}});
     });
     svr.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
-      reply(res, 200, state_json());
+      reply(res, 200, web::state_json(snapshot(), wp, sp.link_timeout_s));
     });
     svr.Post(R"(/api/command/([^/]*))",
              guarded([this](const httplib::Request& req, httplib::Response& res) {

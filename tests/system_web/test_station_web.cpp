@@ -250,7 +250,8 @@ TEST(StationWeb, ServesTheEmbeddedPageAndRejectsBadCommands) {
   auto session = cli.Get("/api/session");
   ASSERT_TRUE(session);
   ASSERT_EQ(session->status, 200) << session->body;
-  const httplib::Headers tok{{"X-TP-Token", json::parse(session->body)["token"].get<std::string>()}};
+  const httplib::Headers tok{
+      {"X-TP-Token", json::parse(session->body)["token"].get<std::string>()}};
   auto no_token = cli.Post("/api/command/arm", "", "application/json");
   ASSERT_TRUE(no_token);
   EXPECT_EQ(no_token->status, 403) << no_token->body;

@@ -70,7 +70,9 @@ struct Station {
 
   explicit Station(const tp::station::WebParams& wp = {},
                    const tp::station::StationParams& sp = short_answers())
-      : bus(bus_options("web_hardening_station")), ctx{"station", bus, clock, stop}, web(ctx, sp, wp) {}
+      : bus(bus_options("web_hardening_station")),
+        ctx{"station", bus, clock, stop},
+        web(ctx, sp, wp) {}
   static tp::station::StationParams short_answers() {
     tp::station::StationParams sp;
     sp.answer_timeout_s = 3.0;
@@ -102,9 +104,8 @@ struct Vehicle {
       bus.reader<msg::MissionCommand>(topic::kMissionCommand, qos::kCommands);
 
   bool matched(std::chrono::milliseconds t) {
-    return ref_w->wait_matched(1, t) && nav_w->wait_matched(1, t) &&
-           status_w->wait_matched(1, t) && health_w->wait_matched(1, t) &&
-           cmd_r->wait_matched(1, t);
+    return ref_w->wait_matched(1, t) && nav_w->wait_matched(1, t) && status_w->wait_matched(1, t) &&
+           health_w->wait_matched(1, t) && cmd_r->wait_matched(1, t);
   }
   void ref(double heading, bool active = true) {
     msg::GuidanceReference r;
@@ -205,9 +206,9 @@ TEST(WebHardening, BadSamplesAreRejectedAndTheStateStaysFast) {
       },
       10s))
       << s.dump(2);
-  EXPECT_NE(s["rejected"][topic::kGuidanceReference]["reason"].get<std::string>().find(
-                "heading_rad"),
-            std::string::npos)
+  EXPECT_NE(
+      s["rejected"][topic::kGuidanceReference]["reason"].get<std::string>().find("heading_rad"),
+      std::string::npos)
       << s["rejected"].dump();
   EXPECT_NE(s["rejected"][topic::kNavState]["reason"].get<std::string>().find("pose.x_m"),
             std::string::npos)
@@ -297,19 +298,30 @@ TEST(WebHardening, ForeignPostsDoNotArm) {
   const std::string evil = "evil.example:" + std::to_string(st.port);
   const std::vector<Probe> probes = {
       // The request of the issue: a page on another site, text/plain, no token.
-      {"foreign Host and Origin", {{"Host", evil}, {"Origin", "http://" + evil}}, "text/plain",
-       403, "host"},
+      {"foreign Host and Origin",
+       {{"Host", evil}, {"Origin", "http://" + evil}},
+       "text/plain",
+       403,
+       "host"},
       {"foreign Origin", {{"Origin", "http://evil.example"}}, "text/plain", 403, "origin"},
       {"foreign Origin with the token",
-       {{"Origin", "http://evil.example"}, {"X-TP-Token", token}}, "application/json", 403,
+       {{"Origin", "http://evil.example"}, {"X-TP-Token", token}},
+       "application/json",
+       403,
        "origin"},
-      {"cross-site fetch", {{"Sec-Fetch-Site", "cross-site"}, {"X-TP-Token", token}},
-       "application/json", 403, "cross_site"},
+      {"cross-site fetch",
+       {{"Sec-Fetch-Site", "cross-site"}, {"X-TP-Token", token}},
+       "application/json",
+       403,
+       "cross_site"},
       {"no token", {{"Origin", "http://" + host}}, "application/json", 403, "token"},
       {"no token, text/plain", {}, "text/plain", 403, "token"},
       {"wrong token", {{"X-TP-Token", std::string(32, 'a')}}, "application/json", 403, "token"},
       {"text/plain with the token", {{"X-TP-Token", token}}, "text/plain", 415, "content_type"},
-      {"form with the token", {{"X-TP-Token", token}}, "application/x-www-form-urlencoded", 415,
+      {"form with the token",
+       {{"X-TP-Token", token}},
+       "application/x-www-form-urlencoded",
+       415,
        "content_type"},
   };
   for (const auto& p : probes) {

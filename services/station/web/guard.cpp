@@ -140,8 +140,8 @@ FieldCheck& FieldCheck::within(const char* field, double v, double lo, double hi
   if (!std::isfinite(v)) {
     why_ = std::string(field) + " is " + number(v);
   } else if (v < lo || v > hi) {
-    why_ = std::string(field) + " " + number(v) + " outside [" + number(lo) + ", " + number(hi) +
-           "]";
+    why_ =
+        std::string(field) + " " + number(v) + " outside [" + number(lo) + ", " + number(hi) + "]";
   }
   return *this;
 }
@@ -241,7 +241,11 @@ bool AuthConfig::accepts(std::string_view authorization) const {
   const auto colon = decoded->find(':');
   if (colon == std::string::npos) return false;
   const std::string user = decoded->substr(0, colon), password = decoded->substr(colon + 1);
-  for (const auto& l : logins) ok |= same_secret(user, l.user) & same_secret(password, l.password);
+  for (const auto& l : logins) {
+    const bool user_ok = same_secret(user, l.user);
+    const bool password_ok = same_secret(password, l.password);  // compared even if not user_ok
+    ok |= user_ok && password_ok;
+  }
   for (const auto& t : tokens) ok |= same_secret(password, t);
   return ok;
 }
@@ -327,8 +331,7 @@ std::pair<std::string, int> split_host(const std::string& h) {
     name = h.substr(0, c);
     port = h.substr(c + 1);
   }
-  if (port.empty() || port.size() > 5 ||
-      port.find_first_not_of("0123456789") != std::string::npos)
+  if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos)
     return {name, -2};
   return {name, std::stoi(port)};
 }
@@ -339,8 +342,7 @@ bool is_loopback_address(const std::string& bind) {
   const std::string a = unbracket(lower(bind));
   if (a == "localhost") return true;
   in_addr v4{};
-  if (::inet_pton(AF_INET, a.c_str(), &v4) == 1)
-    return (ntohl(v4.s_addr) >> 24) == 127;
+  if (::inet_pton(AF_INET, a.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
   in6_addr v6{};
   if (::inet_pton(AF_INET6, a.c_str(), &v6) == 1) {
     if (IN6_IS_ADDR_LOOPBACK(&v6)) return true;

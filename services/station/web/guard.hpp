@@ -33,13 +33,13 @@ std::string sanitize_text(std::string_view in, std::size_t max_bytes = 1024);
 /// Plausibility bounds of the fields the web server reads: beyond them a value is garbage (a bug
 /// or a forged sample), whatever its unit. World points are on a bed or a sea-floor site.
 struct FieldLimits {
-  static constexpr double kCoord_m = 1e5;           ///< |x|, |y| of any world point [m]
-  static constexpr double kLength_m = 1e7;          ///< path lengths and distances [m]
-  static constexpr double kSpeed_m_s = 100.0;       ///< |speed| [m/s]
-  static constexpr double kRate_rad_s = 100.0;      ///< |yaw rate| [rad/s]
-  static constexpr double kSlip = 1e3;              ///< |track slip| [-]
-  static constexpr double kAge_s = 1e10;            ///< |ages| such as NavState.since_fix_s [s]
-  static constexpr double kAngleSlack_rad = 1e-6;   ///< wrapped angles: (-pi, pi] + this
+  static constexpr double kCoord_m = 1e5;          ///< |x|, |y| of any world point [m]
+  static constexpr double kLength_m = 1e7;         ///< path lengths and distances [m]
+  static constexpr double kSpeed_m_s = 100.0;      ///< |speed| [m/s]
+  static constexpr double kRate_rad_s = 100.0;     ///< |yaw rate| [rad/s]
+  static constexpr double kSlip = 1e3;             ///< |track slip| [-]
+  static constexpr double kAge_s = 1e10;           ///< |ages| such as NavState.since_fix_s [s]
+  static constexpr double kAngleSlack_rad = 1e-6;  ///< wrapped angles: (-pi, pi] + this
 };
 
 /// The first failed check of a sample's fields, as a reason for people ("heading_rad is inf").
@@ -101,9 +101,9 @@ bool is_wildcard_address(const std::string& bind);
 
 /// Why a request was refused; `reason` is a stable code for programs and the once-per-reason log.
 struct Refusal {
-  int status = 403;        ///< 401, 403 or 415
-  std::string reason;      ///< "host", "origin", "cross_site", "auth", "token", "content_type"
-  std::string message;     ///< for people, names what was wrong
+  int status = 403;     ///< 401, 403 or 415
+  std::string reason;   ///< "host", "origin", "cross_site", "auth", "token", "content_type"
+  std::string message;  ///< for people, names what was wrong
 };
 
 /// What the guard needs of a request (the HTTP library's request is not used here).

@@ -26,16 +26,19 @@ TEST(SanitizeText, KeepsValidUtf8) {
 
 TEST(SanitizeText, ReplacesEveryInvalidSequence) {
   EXPECT_EQ(sanitize_text("a\xFFz"), "a" + kFffd + "z");
-  EXPECT_EQ(sanitize_text("\xC0\xAF"), kFffd + kFffd);                 // overlong '/'
-  EXPECT_EQ(sanitize_text("\xED\xA0\x80"), kFffd + kFffd + kFffd);     // UTF-16 surrogate
-  EXPECT_EQ(sanitize_text("x\xE2\x82"), "x" + kFffd);                  // truncated at the end
-  EXPECT_EQ(sanitize_text("\xE2\x82y"), kFffd + "y");                  // truncated mid-string
+  EXPECT_EQ(sanitize_text("\xC0\xAF"), kFffd + kFffd);              // overlong '/'
+  EXPECT_EQ(sanitize_text("\xED\xA0\x80"), kFffd + kFffd + kFffd);  // UTF-16 surrogate
+  EXPECT_EQ(sanitize_text("x\xE2\x82"), "x" + kFffd);               // truncated at the end
+  EXPECT_EQ(sanitize_text("\xE2\x82y"), kFffd + "y");               // truncated mid-string
   EXPECT_EQ(sanitize_text("\xF4\x90\x80\x80"), kFffd + kFffd + kFffd + kFffd);  // > U+10FFFF
-  EXPECT_EQ(sanitize_text("\x80\xBF"), kFffd + kFffd);                 // stray continuations
+  EXPECT_EQ(sanitize_text("\x80\xBF"), kFffd + kFffd);  // stray continuations
 }
 
 TEST(SanitizeText, StripsControlCharacters) {
-  EXPECT_EQ(sanitize_text(std::string("a\x01" "b\x7F\tc\nd\x1B[31m", 13)), "ab c d[31m");
+  EXPECT_EQ(sanitize_text(std::string("a\x01"
+                                      "b\x7F\tc\nd\x1B[31m",
+                                      13)),
+            "ab c d[31m");
   EXPECT_EQ(sanitize_text(std::string("n\0ul", 4)), "nul");
   EXPECT_EQ(sanitize_text("c1\xC2\x85."), "c1.");                  // NEL (C1)
   EXPECT_EQ(sanitize_text("ok\xE2\x80\xAEtxt.exe"), "oktxt.exe");  // right-to-left override
@@ -148,8 +151,8 @@ TEST_F(AuthFile, RefusesBadContent) {
 }
 
 TEST(Addresses, LoopbackAndWildcard) {
-  for (const char* a : {"127.0.0.1", "127.1.2.3", "::1", "[::1]", "localhost", "LOCALHOST",
-                        "::ffff:127.0.0.1"})
+  for (const char* a :
+       {"127.0.0.1", "127.1.2.3", "::1", "[::1]", "localhost", "LOCALHOST", "::ffff:127.0.0.1"})
     EXPECT_TRUE(is_loopback_address(a)) << a;
   for (const char* a : {"0.0.0.0", "192.168.1.2", "::", "example.com", "", "128.0.0.1"})
     EXPECT_FALSE(is_loopback_address(a)) << a;

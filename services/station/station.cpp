@@ -219,6 +219,7 @@ std::optional<msg::PathStatus> Station::Impl::poll_status() {
     if (s.vehicle_id().to_string() == ctx.bus.vehicle_id()) out = s;
   }
   if (out) {
+    vehicle_time.heard(out->hdr().stamp_ns());
     PathSample ps;
     ps.mission_id = out->mission_id().to_string();
     ps.state = bus::mission_state_name(out->state());
@@ -238,7 +239,8 @@ std::uint32_t Station::Impl::send(std::uint8_t command, const std::string& missi
   c.mission_id(mission_id);
   const std::uint32_t id = command == msg::CMD_HEARTBEAT ? 0 : next_command_id++;
   c.command_id(id);
-  cmd_w->publish(c, now());
+  // Stamped with the issue time on the vehicle's clock: guidance and motor_io expire it.
+  cmd_w->publish(c, vehicle_time.now(ctx.clock));
   return id;
 }
 
@@ -272,6 +274,13 @@ bool Station::Impl::command_and_wait(std::uint8_t command, const std::string& mi
 }
 
 int Station::Impl::upload(const tp::guidance::Mission& m) {
+  // Whoever calls (run, upload, the web page), nothing outside the limits leaves the station.
+  try {
+    tp::guidance::validate_mission(m, tp::guidance::effective_limits(p.feasibility));
+  } catch (const tp::guidance::MissionError& e) {
+    std::cerr << "station: mission not sent: " << e.what() << "\n";
+    return 2;
+  }
   if (!wait_guidance()) return 3;
   msg::Mission out = bus::to_msg(m);
   mission_w->publish(out, now());

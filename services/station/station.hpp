@@ -57,7 +57,8 @@ class Station {
   /// when the link is back; with auto_resume a mission paused by the vehicle's link-loss policy
   /// is resumed. Gives up (code 4) when the link stays down for link_wait_s.
   int run_mission(const tp::guidance::Mission& mission, const std::string& out_dir);
-  /// Upload only; returns 0 when guidance accepted it.
+  /// Upload only; returns 0 when guidance accepted it, 2 when the mission is outside the
+  /// mission limits (validate_mission with effective_limits; not sent), 3 when not accepted.
   int upload(const tp::guidance::Mission& mission);
   /// Send one command (arm, disarm, start, pause, resume, abort) and wait for the answer.
   int command(const std::string& name);

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <condition_variable>
 #include <csignal>
+#include <cstdio>
+#include <ctime>
 #include <deque>
 #include <iostream>
 #include <map>
@@ -39,6 +41,13 @@ using web::text;
 using web::Trail;
 
 namespace {
+
+/// CPU time of the calling thread [ms].
+double thread_cpu_ms() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
 
 const std::map<std::string, std::uint8_t>& command_names() {
   static const std::map<std::string, std::uint8_t> names = {
@@ -202,7 +211,8 @@ struct WebServer::Impl {
     auto refs = ref_r->take();
     auto statuses = status_r->take();
     for (const auto& st : statuses) {
-      if (st.vehicle_id().to_string() == ctx.bus.vehicle_id()) vehicle_time.heard(st.hdr().stamp_ns());
+      if (st.vehicle_id().to_string() == ctx.bus.vehicle_id())
+        vehicle_time.heard(st.hdr().stamp_ns());
     }
     auto healths = health_r->take();
     auto missions = mission_r->take();
@@ -600,7 +610,17 @@ struct WebServer::Impl {
             {{"token", guard->token()}, {"header", "X-TP-Token"}, {"auth", guard->auth_enabled()}});
     });
     svr.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
+      // How long the answer took here (lock, copy, JSON) and how much of it was this thread's
+      // CPU, as a W3C Server-Timing header: what a slow page is blamed on, and what the tests
+      // hold to 100 ms on a loaded machine, where the round trip also counts waiting for a core.
+      const auto t0 = Steady::now();
+      const double cpu0 = thread_cpu_ms();
       reply(res, 200, web::state_json(snapshot(), wp, sp.link_timeout_s));
+      char timing[96];
+      std::snprintf(timing, sizeof timing, "state;dur=%.2f, cpu;dur=%.2f",
+                    std::chrono::duration<double, std::milli>(Steady::now() - t0).count(),
+                    thread_cpu_ms() - cpu0);
+      res.set_header("Server-Timing", timing);
     });
     svr.Post(R"(/api/command/([^/]*))",
              guarded([this](const httplib::Request& req, httplib::Response& res) {
@@ -643,8 +663,9 @@ int WebServer::start(const std::string& bind, int port) {
   if (s.started) throw std::runtime_error("web server already started");
   if (!web::is_loopback_address(bind) && !s.auth.enabled()) {
     throw WebConfigError("--bind " + bind +
-                         " is not a loopback address: the page then needs authentication "
-                         "(--auth-file FILE or station.web.auth_file; see --help)");
+                         " is not a loopback address: the page then needs authentication, an "
+                         "auth file (station.web.auth_file, e.g. --set "
+                         "station.web.auth_file=FILE; format in --print-params)");
   }
   // A browser that closes its connection mid-answer must not end the station.
   std::signal(SIGPIPE, SIG_IGN);

@@ -20,4 +20,5 @@ tp_add_gtest(NAME test_web_hardening LABEL system TIMEOUT 120
              LIBS tp_station_web)
 target_include_directories(test_web_hardening PRIVATE ${PROJECT_SOURCE_DIR}/tests/system)
 add_dependencies(test_web_hardening tp-station)
-set_tests_properties(test_web_hardening PROPERTIES LABELS "system;security")
+# Timing assertions (/api/state within 100 ms): not beside other tests.
+set_tests_properties(test_web_hardening PROPERTIES LABELS "system;security" RUN_SERIAL TRUE)

@@ -1,5 +1,5 @@
 # Algorithm libraries: plain C++, no DDS (tests/unit/test_layering checks it).
-foreach(lib params time vehicle guidance control drive estimation plot eval config baselines vision ident)
+foreach(lib cli params time safety vehicle guidance control drive estimation plot eval config baselines vision ident)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)
     add_subdirectory(${lib})
   endif()

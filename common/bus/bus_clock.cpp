@@ -1,20 +1,37 @@
 #include "bus/bus_clock.hpp"
 
+#include <algorithm>
+
 namespace tp::bus {
 
 BusClock::BusClock(Bus& bus) {
-  reader_ = bus.reader<msg::Clock>(topic::kClock, qos::kClock, false, [this](dds::DataReader* r) {
-    msg::Clock c;
-    dds::SampleInfo info;
-    while (r->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
-      // Time never runs backwards for a reader (a late best-effort sample is ignored).
-      if (info.valid_data && c.hdr().stamp_ns() > now_.load()) {
-        now_.store(c.hdr().stamp_ns());
-        rtf_.store(c.real_time_factor());
-      }
-    }
-    tick_.notify();
-  });
+  const std::string me = bus.vehicle_id();
+  reader_ = bus.reader<msg::Clock>(
+      topic::kClock, qos::kClock, false, [this, me](dds::DataReader* r) {
+        msg::Clock c;
+        dds::SampleInfo info;
+        while (r->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
+          if (!info.valid_data) continue;
+          const time::Nanos t = c.hdr().stamp_ns(), cur = now_.load();
+          const double f = c.real_time_factor();
+          if (c.vehicle_id().to_string() != me || !(f >= 0.0 && f <= 10000.0) || t < 0 ||
+              (cur >= 0 && time::to_seconds(t - cur) > kMaxStep_s)) {
+            rejected_.fetch_add(1);
+            continue;
+          }
+          // Time never runs backwards for a reader (a late best-effort sample is ignored).
+          if (t > cur) {
+            now_.store(t);
+            rtf_.store(f);
+          }
+        }
+        tick_.notify();
+      });
+}
+
+double BusClock::future_tolerance_s() const {
+  const double f = rtf_.load();
+  return 0.5 + 0.5 * (f > 1.0 ? f : 1.0);
 }
 
 bool BusClock::wait_until(time::Nanos t, const std::atomic<bool>& stop) {
@@ -24,6 +41,28 @@ bool BusClock::wait_until(time::Nanos t, const std::atomic<bool>& stop) {
     seen = tick_.wait(seen, std::chrono::milliseconds(50));
   }
   return false;
+}
+
+void VehicleTime::heard(time::Nanos vehicle_stamp) {
+  std::lock_guard<std::mutex> lk(m_);
+  if (vehicle_stamp < stamp_) return;
+  stamp_ = vehicle_stamp;
+  at_ = std::chrono::steady_clock::now();
+}
+
+bool VehicleTime::known(const time::Clock& own) const {
+  if (own.shared_by_all_hosts() && own.now() >= 0) return true;
+  std::lock_guard<std::mutex> lk(m_);
+  return stamp_ >= 0;
+}
+
+time::Nanos VehicleTime::now(const time::Clock& own) const {
+  const time::Nanos mine = own.now();
+  std::lock_guard<std::mutex> lk(m_);
+  if ((own.shared_by_all_hosts() && mine >= 0) || stamp_ < 0) return std::max<time::Nanos>(mine, 0);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - at_).count();
+  return stamp_ + time::from_seconds(wall_s * own.real_time_factor());
 }
 
 std::unique_ptr<time::Clock> make_clock(Bus& bus, const std::string& kind) {

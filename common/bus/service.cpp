@@ -11,6 +11,7 @@
 
 #include "bus/bus_clock.hpp"
 #include "bus/topics.hpp"
+#include "cli/cli.hpp"
 #include "config/process_config.hpp"
 
 namespace tp::bus {
@@ -53,11 +54,7 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
       ->check(CLI::IsMember({"bus", "system"}));
   app.add_flag("--print-params", print_params, "print the parameter table and exit");
   if (spec.add_options) spec.add_options(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const auto rc = tp::cli::parse(app, argc, argv)) return *rc;
   if (bus_opt.vehicle_id.empty() || bus_opt.vehicle_id.size() > 31) {
     std::cerr << spec.name << ": --vehicle-id must be 1-31 characters\n";
     return 2;

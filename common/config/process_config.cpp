@@ -10,7 +10,7 @@ using tp::params::require;
 const std::vector<std::string>& known_sections() {
   static const std::vector<std::string> s = {
       "vehicle.", "soil.",   "motor.",    "hose.",    "sensors.", "plant.",     "guidance.",
-      "control.", "fusion.", "motor_io.", "station.", "vision.",  "camera_sim."};
+      "control.", "fusion.", "motor_io.", "station.", "vision.",  "camera_sim.", "region.",  "mission."};
   return s;
 }
 
@@ -63,14 +63,23 @@ void ControlConfig::validate(const std::string& base_dir) {
 void GuidanceConfig::declare(tp::params::Registry& r) {
   guidance.declare(r, "guidance.");
   executor.declare(r, "guidance.mission.");
+  region.declare(r, "region.");
+  limits.declare(r, "mission.", "");  // its region is region above (copied in validate)
   r.add("guidance.rate_hz", &rate_hz, "Hz", 1, 200, "guidance loop rate")
       .add("guidance.nav_timeout_s", &nav_timeout_s, "s", 0.01, 10,
-           "navigation older than this counts as lost");
+           "navigation older than this counts as lost")
+      .add("guidance.command_expiry_s", &command_expiry_s, "s", 0.1, 30,
+           "an operator command issued longer ago than this is refused (a resume clicked during "
+           "an outage must not run when the link returns)")
+      .add("guidance.odometry_timeout_s", &odometry_timeout_s, "s", 0.05, 10,
+           "no track odometry from motor_io for this long while running pauses the mission");
 }
 
 void GuidanceConfig::validate() const {
   guidance.validate();
   executor.validate();
+  region.validate();
+  limits.validate();
 }
 
 void FusionConfig::declare(tp::params::Registry& r) {
@@ -88,16 +97,29 @@ void FusionConfig::validate() const {
 
 void MotorIoConfig::declare(tp::params::Registry& r) {
   limits.declare(r, "motor_io.");
+  rules.declare(r, "motor_io.");
+  region.declare(r, "region.");
   r.add("motor_io.rate_hz", &rate_hz, "Hz", 10, 1000, "drive loop rate")
-      .add("motor_io.status_timeout_s", &status_timeout_s, "s", 0.1, 10,
-           "guidance status older than this disarms the tracks")
-      .add("motor_io.feedback_timeout_s", &feedback_timeout_s, "s", 0.05, 10,
-           "no driver feedback for this long is a fault")
+      .add("motor_io.region_margin_m", &region_margin_m, "m", 0, 100,
+           "the fused pose this far outside the operating region stops and latches the tracks")
       .add("motor_io.driver", &driver, "motor driver backend", {"sim"});
+}
+
+tp::drive::Fence MotorIoConfig::fence() const {
+  tp::drive::Fence f;
+  f.enabled = true;
+  f.x_min_m = region.x_min_m;
+  f.x_max_m = region.x_max_m;
+  f.y_min_m = region.y_min_m;
+  f.y_max_m = region.y_max_m;
+  f.margin_m = region_margin_m;
+  return f;
 }
 
 void MotorIoConfig::validate() const {
   limits.validate();
+  rules.validate();
+  region.validate();
   require(limits.command_timeout_s >= 2.0 / rate_hz,
           "motor_io: command_timeout_s must cover at least two drive loop periods");
 }

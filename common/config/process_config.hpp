@@ -11,9 +11,11 @@
 #include "control/slip_curve.hpp"
 #include "control/track_speed_controller.hpp"
 #include "drive/command_gate.hpp"
+#include "drive/motor_io_step.hpp"
 #include "estimation/ekf_params.hpp"
 #include "guidance/executor.hpp"
 #include "guidance/los.hpp"
+#include "guidance/region.hpp"
 #include "params/params.hpp"
 #include "vehicle/vehicle_params.hpp"
 
@@ -51,8 +53,12 @@ struct ControlConfig {
 struct GuidanceConfig {
   tp::guidance::GuidanceParams guidance;
   tp::guidance::ExecutorParams executor;
+  tp::guidance::OperatingRegion region;  ///< "region." (shared with motor_io and the station)
+  tp::guidance::MissionLimits limits;    ///< "mission." (the station checks the same)
   double rate_hz = 20.0;
   double nav_timeout_s = 0.5;
+  double command_expiry_s = 2.0;      ///< operator commands older than this are refused [s]
+  double odometry_timeout_s = 0.5;    ///< no TrackOdometry for this long while running [s]
 
   void declare(tp::params::Registry& r);
   void validate() const;
@@ -70,10 +76,14 @@ struct FusionConfig {
 
 struct MotorIoConfig {
   tp::drive::DriveLimits limits;
+  tp::drive::MotorIoRules rules;
+  tp::guidance::OperatingRegion region;  ///< "region." (shared with guidance and the station)
+  double region_margin_m = 0.3;          ///< the pose beyond region + this stops the tracks [m]
   double rate_hz = 100.0;
-  double status_timeout_s = 1.0;
-  double feedback_timeout_s = 0.5;
   std::string driver = "sim";
+
+  /// The fence motor_io enforces (the region grown by region_margin_m).
+  tp::drive::Fence fence() const;
 
   void declare(tp::params::Registry& r);
   void validate() const;

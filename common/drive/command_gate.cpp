@@ -80,7 +80,7 @@ CommandVerdict CommandGate::on_command(double left_rad_s, double right_rad_s, do
     return {false,
             "stamp " + num(stamp_s) + " s is from before arming at " + num(arm_now_s_) + " s"};
   }
-  if (has_now_ && stamp_s > last_now_s_ + limits_.command_timeout_s) {
+  if (has_now_ && stamp_s > last_now_s_ + limits_.command_timeout_s * timeout_scale_) {
     return {false,
             "stamp " + num(stamp_s) + " s is in the future (now " + num(last_now_s_) + " s)"};
   }
@@ -131,11 +131,11 @@ GateOutput CommandGate::step(double now_s, double dt_s) {
     return out_;
   }
   const double age_s = now_s - cmd_stamp_s_;
-  if (age_s > limits_.command_timeout_s) {
+  if (age_s > limits_.command_timeout_s * timeout_scale_) {
     ramp_towards(0.0, 0.0, stop_step);
     out_.state = GateState::Stale;
     out_.reason = "command stale: age " + num(age_s) + " s > timeout " +
-                  num(limits_.command_timeout_s) + " s";
+                  num(limits_.command_timeout_s * timeout_scale_) + " s";
     return out_;
   }
 

@@ -71,6 +71,14 @@ class CommandGate {
   /// negative dt the output is held and the reason says so.
   GateOutput step(double now_s, double dt_s);
 
+  /// Clock seconds per wall second (>= 1): in free-running simulation at N x real time the
+  /// processes' views of bus time differ by their wall delays x N, so the command timeout is
+  /// command_timeout_s of wall time, N x as many bus seconds (lock-step simulation, issue 13,
+  /// makes the spread zero). 1 on a vehicle.
+  void set_timeout_scale(double clock_s_per_wall_s) {
+    timeout_scale_ = clock_s_per_wall_s >= 1.0 ? clock_s_per_wall_s : 1.0;
+  }
+
   /// The last output of step() (zero and Disarmed before the first).
   const GateOutput& last_output() const { return out_; }
 
@@ -89,6 +97,7 @@ class CommandGate {
   bool has_now_ = false;
   double last_now_s_ = 0.0;
   GateOutput out_;
+  double timeout_scale_ = 1.0;
 };
 
 }  // namespace tp::drive

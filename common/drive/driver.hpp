@@ -33,6 +33,12 @@ class MotorDriver {
   virtual std::optional<Feedback> read() = 0;
   /// Backend name for logs and health ("sim", "bldc-can", ...).
   virtual std::string name() const = 0;
+  /// Encoder resolution at the sprocket [counts/rev]; 0 until known.
+  virtual std::uint32_t counts_per_rev() const = 0;
+  /// The drive's own command timeout [s] (> 0): the drive stops by itself when motor_io has
+  /// not commanded it for this long (motor_io hung, killed or its cable pulled). Every backend
+  /// must have one; motor_io refuses a driver without it.
+  virtual double command_timeout_s() const = 0;
 };
 
 }  // namespace tp::drive

@@ -6,6 +6,7 @@
 #include "bus/service.hpp"
 #include "bus/topics.hpp"
 #include "config/process_config.hpp"
+#include "safety/input_check.hpp"
 
 namespace {
 
@@ -17,7 +18,8 @@ class ControlNode {
       : ctx_(ctx),
         p_(p),
         controller_(p.controller, p.vehicle, p.curve()),
-        health_(ctx.bus, ctx.service) {
+        health_(ctx.bus, ctx.service),
+        gate_(monitor_, ctx.bus.vehicle_id()) {
     nav_r_ =
         ctx.bus.reader<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState, false);
     ref_r_ = ctx.bus.reader<tp::msg::GuidanceReference>(tp::bus::topic::kGuidanceReference,
@@ -35,17 +37,31 @@ class ControlNode {
   void step(tp::time::Nanos now) {
     const double dt = last_ < 0 ? 1.0 / p_.rate_hz : tp::time::to_seconds(now - last_);
     last_ = now;
+    namespace topic = tp::bus::topic;
+    const double tol = ctx_.clock.future_tolerance_s();
     for (auto& n : nav_r_->take()) {
-      if (n.vehicle_id().to_string() == ctx_.bus.vehicle_id()) {
-        nav_ = n;
-        nav_age_.taken(now, n.hdr().stamp_ns());
+      if (!gate_.check(topic::kNavState, n.vehicle_id().to_string(), n.hdr().stamp_ns(), now,
+                       {tol, p_.nav_timeout_s}))
+        continue;
+      if (!tp::safety::all_finite({n.pose().yaw_rad(), n.speed_m_s(), n.yaw_rate_rad_s()})) {
+        gate_.reject(topic::kNavState, tp::safety::Reject::NonFinite, now, "non-finite field");
+        continue;
       }
+      nav_ = n;
+      nav_age_.taken(now, n.hdr().stamp_ns());
     }
     for (auto& r : ref_r_->take()) {
-      if (r.vehicle_id().to_string() == ctx_.bus.vehicle_id()) {
-        ref_ = r;
-        ref_age_.taken(now, r.hdr().stamp_ns());
+      if (!gate_.check(topic::kGuidanceReference, r.vehicle_id().to_string(), r.hdr().stamp_ns(),
+                       now, {tol, p_.reference_timeout_s}))
+        continue;
+      if (!tp::safety::all_finite({r.speed_m_s(), r.heading_rad(), r.heading_rate_rad_s()}) ||
+          std::abs(r.speed_m_s()) > 10.0 || std::abs(r.heading_rate_rad_s()) > 10.0) {
+        gate_.reject(topic::kGuidanceReference, tp::safety::Reject::OutOfRange, now,
+                     "non-finite or out-of-range reference");
+        continue;
       }
+      ref_ = r;
+      ref_age_.taken(now, r.hdr().stamp_ns());
     }
     std::string why_not;
     if (!nav_ || !nav_->valid()) {
@@ -86,6 +102,7 @@ class ControlNode {
       health_.set(problem && was_active_ ? tp::msg::HEALTH_WARN : tp::msg::HEALTH_OK,
                   problem ? why_not : "");
     }
+    if (const auto rejected = monitor_.recent(now)) health_.set(tp::msg::HEALTH_WARN, *rejected);
     was_active_ = cmd.active() || (was_active_ && why_not != "idle");
     cmd_w_->publish(cmd, now);
     health_.step(now);
@@ -101,6 +118,8 @@ class ControlNode {
   std::optional<tp::msg::NavState> nav_;
   std::optional<tp::msg::GuidanceReference> ref_;
   tp::bus::SampleAge nav_age_, ref_age_;  // timeouts that hold at any simulation speed
+  tp::safety::InputMonitor monitor_;
+  tp::safety::InputGate gate_;
   tp::time::Nanos last_ = -1;
   bool was_active_ = false;
 };

@@ -11,6 +11,7 @@
 #include "bus/topics.hpp"
 #include "config/process_config.hpp"
 #include "estimation/track_ekf.hpp"
+#include "safety/input_check.hpp"
 
 namespace {
 
@@ -19,7 +20,11 @@ using FusionServiceParams = tp::config::FusionConfig;
 class FusionNode {
  public:
   FusionNode(tp::bus::ServiceContext& ctx, const FusionServiceParams& p)
-      : ctx_(ctx), p_(p), ekf_(p.vehicle, p.ekf), health_(ctx.bus, ctx.service) {
+      : ctx_(ctx),
+        p_(p),
+        ekf_(p.vehicle, p.ekf),
+        health_(ctx.bus, ctx.service),
+        gate_(monitor_, ctx.bus.vehicle_id()) {
     auto& b = ctx.bus;
     odo_r_ = b.reader<tp::msg::TrackOdometry>(tp::bus::topic::kTrackOdometry,
                                               tp::bus::qos::kSensors, false);
@@ -43,13 +48,42 @@ class FusionNode {
 
   void step(tp::time::Nanos now) {
     std::vector<Sample> in;
-    const std::string me = ctx_.bus.vehicle_id();
-    for (auto& m : odo_r_->take())
-      if (m.vehicle_id().to_string() == me) in.emplace_back(m);
-    for (auto& m : gyro_r_->take())
-      if (m.vehicle_id().to_string() == me) in.emplace_back(m);
-    for (auto& m : fix_r_->take())
-      if (m.vehicle_id().to_string() == me) in.emplace_back(m);
+    namespace topic = tp::bus::topic;
+    using tp::safety::Reject;
+    // Sensors may arrive late (fixes are replayed at their capture time, up to the EKF's replay
+    // window); from the future (beyond the clock's tolerance) they are never believed: one fix
+    // stamped a day ahead would otherwise hold the filter there and invalidate it for good.
+    const tp::safety::StampPolicy pol{ctx_.clock.future_tolerance_s(), kMaxSensorAge_s};
+    for (auto& m : odo_r_->take()) {
+      if (!gate_.check(topic::kTrackOdometry, m.vehicle_id().to_string(), m.hdr().stamp_ns(), now,
+                       pol))
+        continue;
+      if (!tp::safety::all_finite({m.left_rad_s(), m.right_rad_s()})) {
+        gate_.reject(topic::kTrackOdometry, Reject::NonFinite, now, "non-finite speed");
+        continue;
+      }
+      in.emplace_back(m);
+    }
+    for (auto& m : gyro_r_->take()) {
+      if (!gate_.check(topic::kYawRate, m.vehicle_id().to_string(), m.hdr().stamp_ns(), now, pol))
+        continue;
+      if (!tp::safety::all_finite({m.rate_rad_s()}) || std::abs(m.rate_rad_s()) > 20.0) {
+        gate_.reject(topic::kYawRate, Reject::OutOfRange, now, "non-finite or beyond 20 rad/s");
+        continue;
+      }
+      in.emplace_back(m);
+    }
+    for (auto& m : fix_r_->take()) {
+      if (!gate_.check(topic::kPoseFix, m.vehicle_id().to_string(), m.hdr().stamp_ns(), now, pol))
+        continue;
+      bool finite = tp::safety::all_finite({m.pose().x_m(), m.pose().y_m(), m.pose().yaw_rad()});
+      for (double c : m.cov()) finite = finite && std::isfinite(c);
+      if (!finite) {
+        gate_.reject(topic::kPoseFix, Reject::NonFinite, now, "non-finite pose or covariance");
+        continue;
+      }
+      in.emplace_back(m);
+    }
     std::stable_sort(in.begin(), in.end(),
                      [](const Sample& a, const Sample& b) { return stamp_of(a) < stamp_of(b); });
     std::string problem;
@@ -104,6 +138,8 @@ class FusionNode {
                                             " s");
     } else if (!problem.empty()) {
       health_.set(tp::msg::HEALTH_WARN, problem);
+    } else if (const auto rejected = monitor_.recent(now)) {
+      health_.set(tp::msg::HEALTH_WARN, *rejected);
     } else {
       health_.set(tp::msg::HEALTH_OK, "");
     }
@@ -118,6 +154,9 @@ class FusionNode {
   std::unique_ptr<tp::bus::Reader<tp::msg::YawRate>> gyro_r_;
   std::unique_ptr<tp::bus::Reader<tp::msg::PoseFix>> fix_r_;
   std::unique_ptr<tp::bus::Writer<tp::msg::NavState>> nav_w_;
+  static constexpr double kMaxSensorAge_s = 10.0;  ///< older on arrival: stale, not replayed
+  tp::safety::InputMonitor monitor_;
+  tp::safety::InputGate gate_;
   double last_gyro_ = 0;
   tp::time::Nanos last_gyro_stamp_ = -1;
 };

@@ -1,6 +1,7 @@
 // tp-guidance: LOS way-point guidance (Eq. 7-11) and the mission state machine.
 // Each step: take uploaded missions and operator commands and answer them, take the newest
 // navigation state, check it is fresh, run the executor, publish the reference and path status.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -8,6 +9,7 @@
 #include "bus/service.hpp"
 #include "bus/topics.hpp"
 #include "config/process_config.hpp"
+#include "safety/input_check.hpp"
 
 namespace {
 
@@ -56,16 +58,29 @@ std::uint8_t to_msg_state(tp::guidance::State s) {
   return tp::msg::MS_IDLE;
 }
 
+/// Causes that the vehicle chose itself (not the operator, not the end of the path): Health WARN.
+bool self_stop(tp::guidance::Cause c) {
+  using tp::guidance::Cause;
+  return c == Cause::NavLost || c == Cause::LinkLost || c == Cause::Drive ||
+         c == Cause::DriveSilent || c == Cause::Geofence || c == Cause::Immobilised;
+}
+
 class GuidanceNode {
  public:
   GuidanceNode(tp::bus::ServiceContext& ctx, const GuidanceServiceParams& p)
-      : ctx_(ctx), p_(p), exec_(p.guidance, p.executor), health_(ctx.bus, ctx.service) {
+      : ctx_(ctx),
+        p_(p),
+        exec_(p.guidance, p.executor),
+        health_(ctx.bus, ctx.service),
+        gate_(monitor_, ctx.bus.vehicle_id()) {
     auto& b = ctx.bus;
     mission_r_ =
         b.reader<tp::msg::Mission>(tp::bus::topic::kMission, tp::bus::qos::kMission, false);
     cmd_r_ = b.reader<tp::msg::MissionCommand>(tp::bus::topic::kMissionCommand,
                                                tp::bus::qos::kCommands, false);
     nav_r_ = b.reader<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState, false);
+    odo_r_ = b.reader<tp::msg::TrackOdometry>(tp::bus::topic::kTrackOdometry,
+                                              tp::bus::qos::kSensors, false);
     ref_w_ = b.writer<tp::msg::GuidanceReference>(tp::bus::topic::kGuidanceReference,
                                                   tp::bus::qos::kState);
     status_w_ = b.writer<tp::msg::PathStatus>(tp::bus::topic::kPathStatus, tp::bus::qos::kState);
@@ -77,7 +92,13 @@ class GuidanceNode {
   }
 
  private:
-  bool mine(const std::string& vehicle_id) const { return vehicle_id == ctx_.bus.vehicle_id(); }
+  /// The operator command expiry in clock seconds: command_expiry_s of wall time (at N x real
+  /// time in simulation, N times as many bus seconds).
+  double expiry_s() const { return p_.command_expiry_s * ctx_.clock.real_time_factor(); }
+
+  tp::safety::StampPolicy policy(double max_age_s) const {
+    return {ctx_.clock.future_tolerance_s(), max_age_s};
+  }
 
   bool nav_ok(tp::time::Nanos now) const {
     return nav_ && nav_->valid() && nav_age_.age_s(now) <= p_.nav_timeout_s;
@@ -86,17 +107,43 @@ class GuidanceNode {
   void step(tp::time::Nanos now) {
     const double dt = last_ < 0 ? 1.0 / p_.rate_hz : tp::time::to_seconds(now - last_);
     last_ = now;
+    namespace topic = tp::bus::topic;
     for (auto& n : nav_r_->take()) {
-      if (mine(n.vehicle_id().to_string())) {
-        nav_ = n;
-        nav_age_.taken(now, n.hdr().stamp_ns());
+      if (!gate_.check(topic::kNavState, n.vehicle_id().to_string(), n.hdr().stamp_ns(), now,
+                       policy(p_.nav_timeout_s)))
+        continue;
+      if (!tp::safety::all_finite({n.pose().x_m(), n.pose().y_m(), n.pose().yaw_rad(),
+                                   n.slip_left(), n.slip_right()})) {
+        gate_.reject(topic::kNavState, tp::safety::Reject::NonFinite, now, "non-finite field");
+        continue;
+      }
+      nav_ = n;
+      nav_age_.taken(now, n.hdr().stamp_ns());
+    }
+    for (auto& o : odo_r_->take()) {
+      if (!gate_.check(topic::kTrackOdometry, o.vehicle_id().to_string(), o.hdr().stamp_ns(), now,
+                       policy(p_.odometry_timeout_s)))
+        continue;
+      odo_age_.taken(now, o.hdr().stamp_ns());
+      if (!o.latched()) {
+        drive_latched_since_ = -1;
+      } else if (drive_latched_since_ < 0) {
+        drive_latched_since_ = now;
       }
     }
     for (const auto& m : mission_r_->take()) {
-      if (!mine(m.vehicle_id().to_string())) continue;
+      if (m.vehicle_id().to_string() != ctx_.bus.vehicle_id()) {
+        gate_.reject(topic::kMission, tp::safety::Reject::Foreign, now, "from another vehicle");
+        continue;
+      }
       const std::string id = m.mission_id().to_string();
       try {
-        const auto r = exec_.load(tp::bus::from_msg(m));
+        // The vehicle's own limits, whatever the station checked (or was forced past).
+        const auto mission = tp::bus::from_msg(m);
+        auto limits = p_.limits;
+        limits.region = p_.region;
+        tp::guidance::validate_mission(mission, limits);
+        const auto r = exec_.load(mission);
         reason_ = r.accepted ? "" : "mission '" + id + "' rejected: " + r.reason;
       } catch (const std::exception& e) {
         reason_ = "mission '" + id + "' rejected: " + e.what();
@@ -104,19 +151,31 @@ class GuidanceNode {
       if (!reason_.empty()) std::cerr << "guidance: " << reason_ << "\n";
     }
     for (const auto& c : cmd_r_->take()) {
-      if (!mine(c.vehicle_id().to_string())) continue;
-      link_age_.taken(now, now);
-      if (c.command() == tp::msg::CMD_HEARTBEAT) continue;
+      // An operator command is judged by its issue time: one older than command_expiry_s (a
+      // resume clicked during an outage, delivered when the link returns) is refused, and an
+      // expired heartbeat does not count as contact.
+      const bool fresh = gate_.check(topic::kMissionCommand, c.vehicle_id().to_string(),
+                                     c.hdr().stamp_ns(), now, policy(expiry_s()));
+      if (c.vehicle_id().to_string() != ctx_.bus.vehicle_id()) continue;
+      if (c.command() == tp::msg::CMD_HEARTBEAT) {
+        if (fresh) link_age_.taken(now, now);
+        continue;
+      }
       last_command_id_ = c.command_id();
       const auto cmd = to_command(c.command());
       const auto* loaded = exec_.mission();
-      if (!cmd) {
+      if (!fresh) {
+        answer(false, "command expired or from the future: issued " +
+                          std::to_string(tp::time::to_seconds(now - c.hdr().stamp_ns())) +
+                          " s ago (limit " + std::to_string(expiry_s()) + " s)");
+      } else if (!cmd) {
         answer(false, "unknown command value " + std::to_string(c.command()));
       } else if (!c.mission_id().to_string().empty() && loaded &&
                  c.mission_id().to_string() != loaded->id) {
         answer(false, std::string(tp::guidance::to_string(*cmd)) + ": for mission '" +
                           c.mission_id().to_string() + "' but '" + loaded->id + "' is loaded");
       } else {
+        link_age_.taken(now, now);
         const auto r = exec_.command(*cmd, nav_ok(now));
         answer(r.accepted, r.accepted ? "" : r.reason);
       }
@@ -124,8 +183,17 @@ class GuidanceNode {
     const bool nav_valid = nav_ok(now);
     const double x = nav_ ? nav_->pose().x_m() : 0, y = nav_ ? nav_->pose().y_m() : 0,
                  yaw = nav_ ? nav_->pose().yaw_rad() : 0;
-    const double link_age = link_age_.any() ? link_age_.age_s(now) : 0.0;
-    const auto out = exec_.step(x, y, yaw, nav_valid, dt > 0 ? dt : 1.0 / p_.rate_hz, link_age);
+    const double link_age = link_age_.any() ? std::max(0.0, link_age_.age_s(now)) : 0.0;
+    tp::guidance::StepExtras extras;
+    extras.region = &p_.region;
+    // A latch motor_io has held for kDriveLatchGrace_s: the operator's start or resume needs one
+    // status cycle to reach motor_io and clear its startup latch.
+    extras.drive_stopped =
+        drive_latched_since_ >= 0 && tp::bus::age_s(now, drive_latched_since_) > kDriveLatchGrace_s;
+    extras.drive_silent = odo_age_.age_s(now) > p_.odometry_timeout_s;
+    if (nav_) extras.slip = 0.5 * (std::abs(nav_->slip_left()) + std::abs(nav_->slip_right()));
+    const auto out =
+        exec_.step(x, y, yaw, nav_valid, dt > 0 ? dt : 1.0 / p_.rate_hz, link_age, extras);
 
     tp::msg::GuidanceReference ref;
     ref.active(out.active);
@@ -153,15 +221,21 @@ class GuidanceNode {
             ? exec_.reason()
             : "";
     st.reason(why.substr(0, 127));
+    st.stop_cause(static_cast<std::uint8_t>(exec_.cause()));
     status_w_->publish(st, now);
 
-    // Paused or failed by itself (navigation or link lost), not by the operator: warn.
-    const std::string& why_state = exec_.reason();
+    // Paused or failed by itself, not by the operator: warn with the typed cause.
     const bool self_stopped =
         (out.state == tp::guidance::State::Paused || out.state == tp::guidance::State::Failed) &&
-        (why_state.rfind("nav lost", 0) == 0 || why_state.rfind("link lost", 0) == 0);
-    health_.set(self_stopped ? tp::msg::HEALTH_WARN : tp::msg::HEALTH_OK,
-                self_stopped ? why_state : "");
+        self_stop(exec_.cause());
+    const auto rejected = monitor_.recent(now);
+    if (self_stopped) {
+      health_.set(tp::msg::HEALTH_WARN, exec_.reason());
+    } else if (rejected) {
+      health_.set(tp::msg::HEALTH_WARN, *rejected);
+    } else {
+      health_.set(tp::msg::HEALTH_OK, "");
+    }
     health_.step(now);
   }
 
@@ -178,10 +252,15 @@ class GuidanceNode {
   std::unique_ptr<tp::bus::Reader<tp::msg::Mission>> mission_r_;
   std::unique_ptr<tp::bus::Reader<tp::msg::MissionCommand>> cmd_r_;
   std::unique_ptr<tp::bus::Reader<tp::msg::NavState>> nav_r_;
+  std::unique_ptr<tp::bus::Reader<tp::msg::TrackOdometry>> odo_r_;
   std::unique_ptr<tp::bus::Writer<tp::msg::GuidanceReference>> ref_w_;
   std::unique_ptr<tp::bus::Writer<tp::msg::PathStatus>> status_w_;
   std::optional<tp::msg::NavState> nav_;
-  tp::bus::SampleAge nav_age_, link_age_;  // timeouts that hold at any simulation speed
+  tp::bus::SampleAge nav_age_, link_age_, odo_age_;  // timeouts that hold at any sim speed
+  static constexpr double kDriveLatchGrace_s = 0.5;
+  tp::time::Nanos drive_latched_since_ = -1;
+  tp::safety::InputMonitor monitor_;
+  tp::safety::InputGate gate_;
   std::uint32_t last_command_id_ = 0;
   bool last_accepted_ = false;
   std::string reason_;

@@ -14,6 +14,8 @@
 // fits, the reference curve when given), slip_ident.md and slip_ident_points.csv.
 #include <CLI/CLI.hpp>
 
+#include "cli/cli.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -140,7 +142,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 0.95));
   app.add_option("--curve-points", curve_points, "points of a written Wong curve")
       ->check(CLI::Range(4, 1000));
-  CLI11_PARSE(app, argc, argv);
+  TP_CLI_PARSE(app, argc, argv);
 
   try {
     tp::params::Registry reg;

@@ -1,9 +1,9 @@
-// tp-motor-io: the only process that touches the motor drivers. It enforces the speed and
-// acceleration limits and stops the tracks when commands go stale or the vehicle is disarmed.
-//
-// Armed follows guidance's mission state (PathStatus: armed, running or paused) rather than
-// the operator's raw commands, so a refused ARM never powers the tracks, and a guidance that
-// falls silent (status older than status_timeout_s) disarms them.
+// tp-motor-io: the only process that touches the motor drivers. Its rules (tp::drive::
+// MotorIoStep, common/drive/motor_io_step.hpp): limits and ramps; armed only by a fresh operator
+// command that guidance accepted; every fault stop (commands or guidance status stale, driver
+// fault, feedback lost, geofence, its own restart) latches until the operator arms again.
+// Each step: take inputs -> judge them (vehicle id, stamp, finite) -> the core -> the drivers ->
+// odometry and yaw rate -> health.
 #include <cmath>
 #include <iostream>
 
@@ -11,25 +11,47 @@
 #include "bus/topics.hpp"
 #include "config/process_config.hpp"
 #include "motor_io/sim_driver.hpp"
+#include "safety/input_check.hpp"
 
 namespace {
 
 using MotorIoParams = tp::config::MotorIoConfig;
+using tp::safety::Reject;
+
+tp::drive::MissionPhase phase_of(std::uint8_t st) {
+  switch (st) {
+    case tp::msg::MS_ARMED:
+      return tp::drive::MissionPhase::Armed;
+    case tp::msg::MS_RUNNING:
+      return tp::drive::MissionPhase::Running;
+    case tp::msg::MS_PAUSED:
+      return tp::drive::MissionPhase::Paused;
+    default:
+      return tp::drive::MissionPhase::Other;
+  }
+}
 
 class MotorIoNode {
  public:
   MotorIoNode(tp::bus::ServiceContext& ctx, const MotorIoParams& p)
       : ctx_(ctx),
         p_(p),
-        gate_(p.limits),
+        core_(p.limits, p.rules, p.fence()),
         driver_(ctx.bus, ctx.clock),
         gyro_(ctx.bus),
-        health_(ctx.bus, ctx.service) {
+        health_(ctx.bus, ctx.service),
+        gate_(monitor_, ctx.bus.vehicle_id()) {
+    if (!(driver_.command_timeout_s() > 0)) {
+      throw std::runtime_error("the " + driver_.name() + " driver has no command timeout");
+    }
     auto& b = ctx.bus;
     cmd_r_ = b.reader<tp::msg::TrackSpeedCommand>(tp::bus::topic::kTrackSpeedCommand,
                                                   tp::bus::qos::kCommands, false);
     status_r_ =
         b.reader<tp::msg::PathStatus>(tp::bus::topic::kPathStatus, tp::bus::qos::kState, false);
+    op_r_ = b.reader<tp::msg::MissionCommand>(tp::bus::topic::kMissionCommand,
+                                              tp::bus::qos::kCommands, false);
+    nav_r_ = b.reader<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState, false);
     odo_w_ =
         b.writer<tp::msg::TrackOdometry>(tp::bus::topic::kTrackOdometry, tp::bus::qos::kSensors);
     yaw_w_ = b.writer<tp::msg::YawRate>(tp::bus::topic::kYawRate, tp::bus::qos::kSensors);
@@ -43,80 +65,133 @@ class MotorIoNode {
   }
 
  private:
+  tp::safety::StampPolicy policy(double max_age_s) const {
+    return {ctx_.clock.future_tolerance_s(), max_age_s};
+  }
+
+  void take_inputs(tp::time::Nanos now) {
+    namespace topic = tp::bus::topic;
+    for (const auto& s : status_r_->take()) {
+      if (!gate_.check(topic::kPathStatus, s.vehicle_id().to_string(), s.hdr().stamp_ns(), now,
+                       policy(p_.rules.status_timeout_s * ctx_.clock.real_time_factor())))
+        continue;
+      core_.on_status(phase_of(s.state()), s.last_command_id(), s.last_command_accepted(),
+                      tp::time::to_seconds(s.hdr().stamp_ns()));
+    }
+    for (const auto& c : op_r_->take()) {
+      if (!gate_.check(topic::kMissionCommand, c.vehicle_id().to_string(), c.hdr().stamp_ns(),
+                       now, policy(p_.rules.command_expiry_s * ctx_.clock.real_time_factor())))
+        continue;
+      const auto k = c.command();
+      core_.on_operator_command(
+          k == tp::msg::CMD_ARM || k == tp::msg::CMD_START || k == tp::msg::CMD_RESUME,
+          c.command_id(), tp::time::to_seconds(c.hdr().stamp_ns()));
+    }
+    for (const auto& n : nav_r_->take()) {
+      if (!gate_.check(topic::kNavState, n.vehicle_id().to_string(), n.hdr().stamp_ns(), now,
+                       policy(p_.rules.nav_timeout_s * ctx_.clock.real_time_factor())))
+        continue;
+      if (!tp::safety::all_finite({n.pose().x_m(), n.pose().y_m()})) {
+        gate_.reject(topic::kNavState, Reject::NonFinite, now, "non-finite pose");
+        continue;
+      }
+      core_.on_pose(n.pose().x_m(), n.pose().y_m(), n.valid(),
+                    tp::time::to_seconds(n.hdr().stamp_ns()));
+    }
+    for (const auto& c : cmd_r_->take()) {
+      if (!gate_.check(topic::kTrackSpeedCommand, c.vehicle_id().to_string(), c.hdr().stamp_ns(),
+                       now, policy(p_.limits.command_timeout_s * ctx_.clock.real_time_factor())))
+        continue;
+      if (c.active() && !tp::safety::all_finite({c.left_rad_s(), c.right_rad_s()})) {
+        gate_.reject(topic::kTrackSpeedCommand, Reject::NonFinite, now, "non-finite speed");
+        continue;
+      }
+      const auto v = core_.on_command(c.left_rad_s(), c.right_rad_s(), c.active(),
+                                      tp::time::to_seconds(c.hdr().stamp_ns()));
+      if (!v.accepted && core_.armed_for_commands() && ++refused_ % 100 == 1) {
+        std::cerr << "motor_io: command refused: " << v.reason << " (" << refused_ << " so far)\n";
+      }
+    }
+  }
+
   void step(tp::time::Nanos now) {
     const double now_s = tp::time::to_seconds(now);
     const double dt = last_ < 0 ? 1.0 / p_.rate_hz : tp::time::to_seconds(now - last_);
     last_ = now;
-    std::string problem;
-    // Inputs: mission state (arming), track speed commands.
-    for (const auto& s : status_r_->take()) {
-      if (s.vehicle_id().to_string() != ctx_.bus.vehicle_id()) continue;
-      const auto st = s.state();
-      status_armed_ =
-          st == tp::msg::MS_ARMED || st == tp::msg::MS_RUNNING || st == tp::msg::MS_PAUSED;
-      status_stamp_ = s.hdr().stamp_ns();
+    core_.set_wall_scale(ctx_.clock.real_time_factor());
+    // Free-running simulation: a loaded machine stalls processes for a fraction of a wall second,
+    // N x that in bus time. Stop at once, latch after 1 s of wall staleness (vehicle: at once).
+    if (ctx_.clock.shared_by_all_hosts()) {
+      core_.set_stale_latch_delay(kSimStaleLatchWall_s * ctx_.clock.real_time_factor());
     }
-    const bool armed = status_armed_ && tp::bus::age_s(now, status_stamp_) <= p_.status_timeout_s;
-    if (armed != gate_.armed()) gate_.set_armed(armed);
-    for (const auto& c : cmd_r_->take()) {
-      if (c.vehicle_id().to_string() != ctx_.bus.vehicle_id() || !gate_.armed()) continue;
-      const double l = c.active() ? c.left_rad_s() : 0.0, r = c.active() ? c.right_rad_s() : 0.0;
-      const auto verdict = gate_.on_command(l, r, tp::time::to_seconds(c.hdr().stamp_ns()));
-      if (!verdict.accepted) {
-        problem = "command rejected: " + verdict.reason;
-        if (++rejected_ % 100 == 1) {
-          std::cerr << "motor_io: " << problem << " (" << rejected_ << " so far)\n";
-        }
-      }
+    take_inputs(now);
+    // Feedback first, so that a fault in it latches in this step.
+    const auto fb = driver_.read();
+    if (fb) core_.on_feedback(now_s, fb->fault);
+    const auto out = core_.step(now_s, dt > 0 ? dt : 1.0 / p_.rate_hz);
+    driver_.command(out.gate.left_rad_s, out.gate.right_rad_s, out.gate.enable);
+    if (out.latched && out.cause != last_cause_) {
+      std::cerr << "motor_io: tracks stopped and latched: " << out.reason << "\n";
     }
-    // Limits and failsafes, then the drivers.
-    const auto out = gate_.step(now_s, dt > 0 ? dt : 1.0 / p_.rate_hz);
-    driver_.command(out.left_rad_s, out.right_rad_s, out.enable);
-    // Feedback -> odometry and yaw rate.
-    if (auto fb = driver_.read()) {
-      last_feedback_ = now;
+    last_cause_ = out.latched ? out.cause : tp::drive::StopCause::None;
+    if (fb) {
       const double cpr = std::max<std::uint32_t>(driver_.counts_per_rev(), 1);
       tp::msg::TrackOdometry o;
       o.left_rad_s(fb->left_rad_s);
       o.right_rad_s(fb->right_rad_s);
       o.left_rad(2 * M_PI * static_cast<double>(fb->left_counts) / cpr);
       o.right_rad(2 * M_PI * static_cast<double>(fb->right_counts) / cpr);
-      o.cmd_left_rad_s(out.left_rad_s);
-      o.cmd_right_rad_s(out.right_rad_s);
-      o.gate_state(static_cast<std::uint8_t>(out.state));
+      o.cmd_left_rad_s(out.gate.left_rad_s);
+      o.cmd_right_rad_s(out.gate.right_rad_s);
+      o.gate_state(static_cast<std::uint8_t>(out.gate.state));
+      o.latched(out.latched);
+      o.stop_cause(static_cast<std::uint8_t>(out.cause));
       odo_w_->publish(o, fb->stamp_ns);
-      if (!fb->fault.empty()) problem = "driver fault: " + fb->fault;
     }
     for (const auto& [stamp, rate] : gyro_.read()) {
       tp::msg::YawRate y;
       y.rate_rad_s(rate);
       yaw_w_->publish(y, stamp);
     }
-    if (tp::bus::age_s(now, last_feedback_) > p_.feedback_timeout_s && now > 0) {
+    const auto rejected = monitor_.recent(now);
+    if (!fb && tp::bus::age_s(now, last_feedback_) > p_.rules.feedback_timeout_s && now > 0) {
       health_.set(tp::msg::HEALTH_ERROR, "no feedback from the " + driver_.name() + " drivers");
-    } else if (!problem.empty()) {
-      health_.set(tp::msg::HEALTH_WARN, problem);
-    } else if (out.state == tp::drive::GateState::Stale) {
-      health_.set(tp::msg::HEALTH_WARN, "track speed commands stale: tracks stopped");
+    } else if (out.latched && out.cause != tp::drive::StopCause::Startup) {
+      health_.set(tp::msg::HEALTH_WARN, std::string("tracks latched (") +
+                                            tp::drive::to_string(out.cause) + "): " + out.reason);
+    } else if (rejected) {
+      health_.set(tp::msg::HEALTH_WARN, *rejected);
+    } else if (driver_.rejected() + gyro_.rejected() > reported_hw_rejects_) {
+      reported_hw_rejects_ = driver_.rejected() + gyro_.rejected();
+      health_.set(tp::msg::HEALTH_WARN, "rejected " + std::to_string(reported_hw_rejects_) +
+                                            " drive feedback / gyro samples (other vehicle or "
+                                            "non-finite)");
     } else {
       health_.set(tp::msg::HEALTH_OK, "");
     }
+    if (fb) last_feedback_ = now;
     health_.step(now);
   }
 
   tp::bus::ServiceContext& ctx_;
   MotorIoParams p_;
-  tp::drive::CommandGate gate_;
+  tp::drive::MotorIoStep core_;
   tp::motor_io::SimDriver driver_;
   tp::motor_io::SimGyro gyro_;
   tp::bus::HealthReporter health_;
+  tp::safety::InputMonitor monitor_;
+  tp::safety::InputGate gate_;
   std::unique_ptr<tp::bus::Reader<tp::msg::TrackSpeedCommand>> cmd_r_;
   std::unique_ptr<tp::bus::Reader<tp::msg::PathStatus>> status_r_;
+  std::unique_ptr<tp::bus::Reader<tp::msg::MissionCommand>> op_r_;
+  std::unique_ptr<tp::bus::Reader<tp::msg::NavState>> nav_r_;
   std::unique_ptr<tp::bus::Writer<tp::msg::TrackOdometry>> odo_w_;
   std::unique_ptr<tp::bus::Writer<tp::msg::YawRate>> yaw_w_;
-  bool status_armed_ = false;
-  long rejected_ = 0;
-  tp::time::Nanos status_stamp_ = -1, last_feedback_ = -1, last_ = -1;
+  tp::drive::StopCause last_cause_ = tp::drive::StopCause::None;
+  static constexpr double kSimStaleLatchWall_s = 1.0;
+  long refused_ = 0;
+  std::uint64_t reported_hw_rejects_ = 0;
+  tp::time::Nanos last_feedback_ = -1, last_ = -1;
 };
 
 }  // namespace

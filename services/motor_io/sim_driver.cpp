@@ -1,13 +1,15 @@
 #include "motor_io/sim_driver.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace tp::motor_io {
 
 SimDriver::SimDriver(bus::Bus& bus, const time::Clock& clock)
     : clock_(clock),
       drive_w_(bus.writer<msg::MotorDrive>(bus::topic::kMotorDrive, bus::qos::kCommands)),
-      feedback_r_(bus.reader<msg::DriveFeedback>(bus::topic::kDriveFeedback, bus::qos::kSensors)) {}
+      feedback_r_(bus.reader<msg::DriveFeedback>(bus::topic::kDriveFeedback, bus::qos::kSensors)),
+      vehicle_id_(bus.vehicle_id()) {}
 
 void SimDriver::command(double left_rad_s, double right_rad_s, bool enable) {
   msg::MotorDrive d;
@@ -20,6 +22,11 @@ void SimDriver::command(double left_rad_s, double right_rad_s, bool enable) {
 std::optional<tp::drive::Feedback> SimDriver::read() {
   std::optional<tp::drive::Feedback> out;
   for (const auto& f : feedback_r_->take()) {
+    if (f.vehicle_id().to_string() != vehicle_id_ || !std::isfinite(f.left_rad_s()) ||
+        !std::isfinite(f.right_rad_s()) || f.counts_per_rev() == 0) {
+      ++rejected_;
+      continue;
+    }
     tp::drive::Feedback fb;
     fb.stamp_ns = f.hdr().stamp_ns();
     fb.left_counts = f.left_counts();
@@ -34,11 +41,18 @@ std::optional<tp::drive::Feedback> SimDriver::read() {
 }
 
 SimGyro::SimGyro(bus::Bus& bus)
-    : r_(bus.reader<msg::GyroSample>(bus::topic::kGyroSample, bus::qos::kSensors)) {}
+    : r_(bus.reader<msg::GyroSample>(bus::topic::kGyroSample, bus::qos::kSensors)),
+      vehicle_id_(bus.vehicle_id()) {}
 
 std::vector<std::pair<time::Nanos, double>> SimGyro::read() {
   std::vector<std::pair<time::Nanos, double>> out;
-  for (const auto& g : r_->take()) out.emplace_back(g.hdr().stamp_ns(), g.rate_rad_s());
+  for (const auto& g : r_->take()) {
+    if (g.vehicle_id().to_string() != vehicle_id_ || !std::isfinite(g.rate_rad_s())) {
+      ++rejected_;
+      continue;
+    }
+    out.emplace_back(g.hdr().stamp_ns(), g.rate_rad_s());
+  }
   return out;
 }
 

@@ -15,27 +15,37 @@ namespace tp::motor_io {
 class SimDriver final : public tp::drive::MotorDriver {
  public:
   SimDriver(bus::Bus& bus, const time::Clock& clock);
+  /// The plant's drives stop by themselves when no MotorDrive arrives for plant.drive_timeout_s
+  /// (0.25 s by default): the driver-side command timeout of the MotorDriver interface.
+  double command_timeout_s() const override { return 0.25; }
   void command(double left_rad_s, double right_rad_s, bool enable) override;
   std::optional<tp::drive::Feedback> read() override;
   std::string name() const override { return "sim"; }
-  /// Encoder resolution reported by the drivers [counts/rev]; 0 before the first feedback.
-  std::uint32_t counts_per_rev() const { return counts_per_rev_; }
+  std::uint32_t counts_per_rev() const override { return counts_per_rev_; }
+  /// Feedback samples rejected (another vehicle's, non-finite) since the start.
+  std::uint64_t rejected() const { return rejected_; }
 
  private:
   const time::Clock& clock_;
   std::unique_ptr<bus::Writer<msg::MotorDrive>> drive_w_;
   std::unique_ptr<bus::Reader<msg::DriveFeedback>> feedback_r_;
   std::uint32_t counts_per_rev_ = 0;
+  std::string vehicle_id_;
+  std::uint64_t rejected_ = 0;
 };
 
 /// A rate gyro: the samples that arrived since the last call (stamp, rate).
 class SimGyro {
  public:
   explicit SimGyro(bus::Bus& bus);
+  /// Another vehicle's samples and non-finite rates are dropped and counted (rejected()).
   std::vector<std::pair<time::Nanos, double>> read();
+  std::uint64_t rejected() const { return rejected_; }
 
  private:
   std::unique_ptr<bus::Reader<msg::GyroSample>> r_;
+  std::string vehicle_id_;
+  std::uint64_t rejected_ = 0;
 };
 
 }  // namespace tp::motor_io

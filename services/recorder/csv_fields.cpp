@@ -84,6 +84,8 @@ void visit(S& s, const msg::TrackOdometry& m) {
   s("cmd_left_rad_s", m.cmd_left_rad_s());
   s("cmd_right_rad_s", m.cmd_right_rad_s());
   s("gate_state", m.gate_state());
+  s("latched", m.latched());
+  s("stop_cause", m.stop_cause());
 }
 template <class S>
 void visit(S& s, const msg::YawRate& m) {
@@ -175,6 +177,7 @@ void visit(S& s, const msg::PathStatus& m) {
   s("last_command_id", m.last_command_id());
   s("last_command_accepted", m.last_command_accepted());
   s("reason", m.reason());
+  s("stop_cause", m.stop_cause());
 }
 template <class S>
 void visit(S& s, const msg::Clock& m) {

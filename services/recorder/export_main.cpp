@@ -8,6 +8,7 @@
 
 #include <iostream>
 
+#include "cli/cli.hpp"
 #include "recorder/export.hpp"
 #include "recorder/tool_main.hpp"
 #include "recorder/topic_table.hpp"
@@ -18,11 +19,7 @@ int main(int argc, char** argv) {
   app.add_option("bag", bag_path, "run file written by tp-record")->required();
   app.add_option("--out", out, "folder for the CSV files (created)")->required();
   app.add_option("--topics", topics, "comma-separated topics (default: all recorded)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  TP_CLI_PARSE(app, argc, argv);
   return tp::recorder::run_tool("tp-export", [&] {
     tp::recorder::BagReader bag(bag_path);
     const auto files = tp::recorder::export_csv(bag, out, tp::recorder::split_list(topics));

@@ -10,6 +10,7 @@
 
 #include <iostream>
 
+#include "cli/cli.hpp"
 #include "recorder/run_data.hpp"
 #include "recorder/tool_main.hpp"
 
@@ -19,11 +20,7 @@ int main(int argc, char** argv) {
   app.add_option("bag", bag_path, "run file written by tp-record")->required();
   app.add_option("--out", out, "folder for the PNG files (created)")->required();
   app.add_option("--mission", mission, "mission id (default: the one started last)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  TP_CLI_PARSE(app, argc, argv);
   return tp::recorder::run_tool("tp-plot-run", [&] {
     tp::recorder::BagReader bag(bag_path);
     const auto run = tp::recorder::load_run(bag, mission);

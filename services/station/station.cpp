@@ -233,11 +233,13 @@ std::optional<msg::PathStatus> Station::Impl::poll_status() {
   return out;
 }
 
-std::uint32_t Station::Impl::send(std::uint8_t command, const std::string& mission_id) {
+std::uint32_t Station::Impl::send(std::uint8_t command, const std::string& mission_id,
+                                  std::uint32_t resend_id) {
   msg::MissionCommand c;
   c.command(command);
   c.mission_id(mission_id);
-  const std::uint32_t id = command == msg::CMD_HEARTBEAT ? 0 : next_command_id++;
+  const std::uint32_t id =
+      command == msg::CMD_HEARTBEAT ? 0 : (resend_id ? resend_id : next_command_id++);
   c.command_id(id);
   // Stamped with the issue time on the vehicle's clock: guidance and motor_io expire it.
   cmd_w->publish(c, vehicle_time.now(ctx.clock));
@@ -255,9 +257,22 @@ bool Station::Impl::wait_guidance() {
 }
 
 bool Station::Impl::command_and_wait(std::uint8_t command, const std::string& mission_id) {
+  // A command carries its issue time on the vehicle's clock; until the station knows that clock
+  // (its bus clock started, or a PathStatus heard) the stamp would be refused as expired.
+  if (!vehicle_time.known(ctx.clock)) {
+    wait_status([&](const msg::PathStatus&) { return vehicle_time.known(ctx.clock); },
+                p.answer_timeout_s);
+  }
+  // Re-sent (same id, fresh issue time) each second until answered: MissionCommand is volatile,
+  // and the station may see the topic matched by motor_io before guidance's reader matches.
   const std::uint32_t id = send(command, mission_id);
-  auto s = wait_status([&](const msg::PathStatus& st) { return st.last_command_id() == id; },
-                       p.answer_timeout_s);
+  std::optional<msg::PathStatus> s;
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::duration<double>(p.answer_timeout_s);
+  while (!s && !ctx.stop.load() && std::chrono::steady_clock::now() < until) {
+    s = wait_status([&](const msg::PathStatus& st) { return st.last_command_id() == id; }, 1.0);
+    if (!s) send(command, mission_id, id);
+  }
   if (!s) {
     std::cerr << "station: no answer to '" << bus::command_name(command) << "' within "
               << p.answer_timeout_s << " s\n";

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "bus/bus_clock.hpp"
 #include "bus/mission_convert.hpp"
 #include "bus/topics.hpp"
 #include "station/station.hpp"
@@ -78,6 +79,7 @@ struct Station::Impl {
   std::map<std::string, msg::Health> health;
   std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
   MonitorModel model;
+  bus::VehicleTime vehicle_time;  ///< the vehicle's clock, for stamping commands
   // Ids differ between station runs (several may talk to one vehicle over a mission), so an
   // answer to an earlier run's command is never taken for ours.
   std::uint32_t next_command_id =
@@ -108,7 +110,9 @@ struct Station::Impl {
   /// Newest PathStatus of our vehicle seen during this call, if any.
   std::optional<msg::PathStatus> poll_status();
   /// Sends a command (id 0 for heartbeats) and returns its id.
-  std::uint32_t send(std::uint8_t command, const std::string& mission_id);
+  /// `resend_id` (not 0): the same command again, with that id and a fresh issue time.
+  std::uint32_t send(std::uint8_t command, const std::string& mission_id,
+                     std::uint32_t resend_id = 0);
   bool wait_guidance();
   /// Sends a command and waits for guidance to answer it; prints the refusal reason.
   bool command_and_wait(std::uint8_t command, const std::string& mission_id);

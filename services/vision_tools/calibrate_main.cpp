@@ -15,6 +15,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "cli/cli.hpp"
 #include "vision/calibrate.hpp"
 #include "vision/calibration.hpp"
 #include "vision/types.hpp"
@@ -109,6 +110,12 @@ bool parse(int argc, char** argv, Args* a, std::string* err) {
 }
 
 int run(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--version") {
+      std::cout << tp::cli::version_line("tp-calibrate") << "\n";
+      return tp::cli::kExitOk;
+    }
+  }
   Args a;
   std::string err;
   if (!parse(argc, argv, &a, &err)) {

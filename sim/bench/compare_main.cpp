@@ -5,6 +5,8 @@
 // and one seed's noise can reorder them. Prints the tables and writes them as Markdown and CSV.
 #include <CLI/CLI.hpp>
 
+#include "cli/cli.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -155,7 +157,7 @@ int run(int argc, char** argv) {
       ->allow_extra_args(false);
   app.add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 64));
   app.add_option("--out", out, "folder for comparison.md and comparison.csv")->required();
-  CLI11_PARSE(app, argc, argv);
+  TP_CLI_PARSE(app, argc, argv);
 
   std::vector<std::string> stack_sets;
   BaselineParams baselines;

@@ -5,6 +5,8 @@
 // tp-compare --baselines) and tune_report.md into the output folder.
 #include <CLI/CLI.hpp>
 
+#include "cli/cli.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -86,7 +88,7 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(0.01, 0.9));
   app.add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 64));
   app.add_option("--out", out, "output folder")->required();
-  CLI11_PARSE(app, argc, argv);
+  TP_CLI_PARSE(app, argc, argv);
 
   std::unique_ptr<Tuner> tuner;
   LawKind law = LawKind::Trackpilot;

@@ -86,6 +86,12 @@ class PlantNode {
   void take_drive(tp::time::Nanos t) {
     for (const auto& d : drive_r_->take()) {
       if (d.vehicle_id().to_string() != ctx_.bus.vehicle_id()) continue;
+      if (!std::isfinite(d.left_rad_s()) || !std::isfinite(d.right_rad_s())) {
+        ++bad_drive_;  // never let a NaN into the model: hold the motors instead
+        if (bad_drive_ % 100 == 1) std::cerr << "plant: non-finite motor drive set-point rejected\n";
+        enable_ = false;
+        continue;
+      }
       left_ = d.left_rad_s();
       right_ = d.right_rad_s();
       enable_ = d.enable();
@@ -173,6 +179,7 @@ class PlantNode {
   std::normal_distribution<double> unit_noise_{0.0, 1.0};
   double left_ = 0, right_ = 0;
   bool enable_ = false;
+  std::uint64_t bad_drive_ = 0;
   tp::time::Nanos last_drive_ = -1;
 };
 

@@ -5,4 +5,4 @@ target_link_libraries(tp_sil PUBLIC tp_config tp_eval tp_plant_model tp_estimati
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 find_package(CLI11 REQUIRED)
 add_executable(tp-sil sil_main.cpp)
-target_link_libraries(tp-sil PRIVATE tp_sil CLI11::CLI11)
+target_link_libraries(tp-sil PRIVATE tp_sil tp_cli)

@@ -2,6 +2,8 @@
 // time, and writes the same summary, CSV and plots as the station.
 #include <CLI/CLI.hpp>
 
+#include "cli/cli.hpp"
+
 #include <iostream>
 
 #include "sim/sil/sil_runner.hpp"
@@ -16,7 +18,7 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   app.add_option("--set", sets, "override a parameter: name=value")->allow_extra_args(false);
   app.add_option("--out", out, "folder: one sub-folder of run files per mission");
-  CLI11_PARSE(app, argc, argv);
+  TP_CLI_PARSE(app, argc, argv);
   tp::sil::StackConfig cfg;
   try {
     cfg = tp::sil::StackConfig::load(configs, sets);

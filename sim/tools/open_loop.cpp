@@ -11,6 +11,8 @@
 // values beside them where it states any) into --out.
 #include <CLI/CLI.hpp>
 
+#include "cli/cli.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -150,7 +152,7 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_option("--hold", hold_s, "time each constant ratio is held [s]")
       ->check(CLI::Range(2.0, 600.0));
-  CLI11_PARSE(app, argc, argv);
+  TP_CLI_PARSE(app, argc, argv);
   if (configs.empty()) {
     configs = {src + "/deploy/config/vehicle.yaml", src + "/deploy/config/sim.yaml"};
   }

@@ -4,6 +4,8 @@
 // a separate tool); control's default curve in simulation is this file.
 #include <CLI/CLI.hpp>
 
+#include "cli/cli.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -25,7 +27,7 @@ int main(int argc, char** argv) {
   app.add_option("--slip-min", slip_min, "lowest slip")->check(CLI::Range(-0.9, 0.0));
   app.add_option("--slip-max", slip_max, "highest slip")->check(CLI::Range(0.05, 0.99));
   app.add_option("--points", points, "number of points")->check(CLI::Range(4, 1000));
-  CLI11_PARSE(app, argc, argv);
+  TP_CLI_PARSE(app, argc, argv);
   tp::sim::PlantParams p;
   tp::params::Registry reg;
   p.declare(reg, "");

@@ -16,6 +16,8 @@
 //   bench_bus_chain [--samples N] [--gap-us U] [--out FILE.md]
 #include <fastrtps/config.h>
 #include <CLI/CLI.hpp>
+
+#include "cli/cli.hpp"
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <array>
@@ -466,7 +468,7 @@ int main(int argc, char** argv) {
   app.add_option("--relay-variant", relay_variant)->group("");
   app.add_option("--relay-hop", relay_hop)->group("");
   app.add_option("--relay-records", rec_file)->group("");
-  CLI11_PARSE(app, argc, argv);
+  TP_CLI_PARSE(app, argc, argv);
   if (domain_tp == domain_bare || domain_tp == domain_tpl || domain_tpl == domain_bare) {
     std::cerr << "bench_bus_chain: the three chains need different domains\n";
     return 2;

@@ -9,6 +9,8 @@
 #include <sched.h>
 #include <CLI/CLI.hpp>
 
+#include "cli/cli.hpp"
+
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
@@ -96,7 +98,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile)
       ->allow_extra_args(false);
   app.add_option("--out", out, "write a Markdown fragment with the table and settings");
-  CLI11_PARSE(app, argc, argv);
+  TP_CLI_PARSE(app, argc, argv);
 
   tp::config::ControlConfig control;
   tp::config::MotorIoConfig motor_io;

@@ -16,6 +16,8 @@
 //                [--out FILE.md]
 #include <CLI/CLI.hpp>
 
+#include "cli/cli.hpp"
+
 #include <dirent.h>
 #include <atomic>
 #include <csignal>
@@ -438,7 +440,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain-startup", domain_startup, "DDS domain of the start-up runs")
       ->check(CLI::Range(1, 232));
   app.add_option("--out", out, "write a Markdown fragment with the tables and settings");
-  CLI11_PARSE(app, argc, argv);
+  TP_CLI_PARSE(app, argc, argv);
   const auto parts = split(only);
   for (const auto& p : parts)
     if (p != "sil" && p != "rtf" && p != "resources" && p != "startup") {

@@ -6,6 +6,8 @@
 //   bench_vision [--frames N] [--threads T] [--decimate D]
 #include <CLI/CLI.hpp>
 
+#include "cli/cli.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -48,7 +50,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "detector threads")->check(CLI::Range(1, 16));
   app.add_option("--decimate", decimate, "detector quad_decimate")->check(CLI::Range(1.0, 8.0));
   app.add_option("--source-dir", source, "repository (for deploy/)");
-  CLI11_PARSE(app, argc, argv);
+  TP_CLI_PARSE(app, argc, argv);
 
   const auto map = tp::vision::load_tag_map(source + "/deploy/config/vision/tag_map.yaml");
   tp::bus::BusOptions bo;

@@ -20,6 +20,8 @@
 //   bench_vision_latency [--mission FILE] [--out FILE.md]
 #include <CLI/CLI.hpp>
 
+#include "cli/cli.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -88,7 +90,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "also write the table as a Markdown fragment");
   app.add_option("--source-dir", source, "repository (for deploy/)");
   app.add_option("--build-dir", build, "build tree (for bin/)");
-  CLI11_PARSE(app, argc, argv);
+  TP_CLI_PARSE(app, argc, argv);
   setenv("TP_SOURCE_DIR", source.c_str(), 0);
   setenv("TP_BUILD_DIR", build.c_str(), 0);
   const std::string mission_path = mission.front() == '/' ? mission : source + "/" + mission;

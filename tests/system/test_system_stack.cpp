@@ -167,7 +167,8 @@ TEST(SystemStack, MalformedMessagesAreRejectedAndNothingCrashes) {
   while (std::chrono::steady_clock::now() < until) {
     for (const auto& h : health_r->take()) {
       reported |= h.service().to_string() == "motor_io" &&
-                  h.last_error().to_string().find("command rejected") != std::string::npos;
+                  h.last_error().to_string().find("rejected tp/control/track_speed_command") !=
+                      std::string::npos;
     }
     for (const auto& t : truth_r->take()) {
       ASSERT_TRUE(std::isfinite(t.left_rad_s()) && std::isfinite(t.right_rad_s()));

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <future>
 #include <memory>
@@ -171,28 +172,33 @@ TEST_F(BusDds, LateMissionReaderGetsTheLastMission) {
 
 TEST_F(BusDds, BusClockFollowsClockSamplesAndWaitUntilReturnsAtTheTarget) {
   Buses buses;
+  // The clock follows only its own vehicle's plant: a third participant of vehicle tpA.
+  Bus c(options("tpA", "test_c"));
   auto w = buses.a->writer<tp::msg::Clock>(tp::bus::topic::kClock, tp::bus::qos::kClock);
-  tp::bus::BusClock clock(*buses.b);
+  auto foreign = buses.b->writer<tp::msg::Clock>(tp::bus::topic::kClock, tp::bus::qos::kClock);
+  tp::bus::BusClock clock(c);
   // A probe on the clock's own bus tells when a sample has been delivered there.
-  auto probe = buses.b->reader<tp::msg::Clock>(tp::bus::topic::kClock, tp::bus::qos::kClock);
+  auto probe = c.reader<tp::msg::Clock>(tp::bus::topic::kClock, tp::bus::qos::kClock);
   EXPECT_EQ(clock.now(), -1) << "no clock sample yet";
   ASSERT_TRUE(w->wait_matched(2, kMatchTimeout));
+  ASSERT_TRUE(foreign->wait_matched(2, kMatchTimeout));
   ASSERT_TRUE(probe->wait_matched(1, kMatchTimeout));
 
   // Best effort: the first samples may go before the reader side has matched, so a sample is
   // re-sent until the probe has it (bounded by a deadline, not a sleep).
-  auto send = [&](tp::time::Nanos stamp, double rtf) {
+  auto send_from = [&](tp::bus::Writer<tp::msg::Clock>& from, tp::time::Nanos stamp, double rtf) {
     const auto deadline = std::chrono::steady_clock::now() + kDataTimeout;
     while (std::chrono::steady_clock::now() < deadline) {
-      tp::msg::Clock c;
-      c.real_time_factor(rtf);
-      w->publish(c, stamp);
-      for (const auto& s : take_within(*buses.b, *probe, 50ms)) {
+      tp::msg::Clock m;
+      m.real_time_factor(rtf);
+      from.publish(m, stamp);
+      for (const auto& s : take_within(c, *probe, 50ms)) {
         if (s.hdr().stamp_ns() == stamp) return true;
       }
     }
     return false;
   };
+  auto send = [&](tp::time::Nanos stamp, double rtf) { return send_from(*w, stamp, rtf); };
 
   const tp::time::Nanos target = 2'000'000'000;
   std::atomic<bool> stop{false};
@@ -218,6 +224,23 @@ TEST_F(BusDds, BusClockFollowsClockSamplesAndWaitUntilReturnsAtTheTarget) {
   ASSERT_TRUE(send(3'000'000'000, 4.0));
   EXPECT_EQ(clock.now(), 3'000'000'000);
   EXPECT_EQ(clock.real_time_factor(), 4.0);
+  EXPECT_DOUBLE_EQ(clock.future_tolerance_s(), 0.5 + 0.5 * 4.0) << "follows the spread at 4x";
+  EXPECT_EQ(clock.rejected(), 0u);
+
+  // Another vehicle's clock is not followed, and counted.
+  ASSERT_TRUE(send_from(*foreign, 4'000'000'000, 1.0));
+  EXPECT_EQ(clock.now(), 3'000'000'000);
+  EXPECT_GE(clock.rejected(), 1u);
+  // One sample a day ahead would freeze every waiting service: rejected, time stays.
+  const auto before = clock.rejected();
+  ASSERT_TRUE(send(3'000'000'000 + 86'400'000'000'000LL, 1.0));
+  EXPECT_EQ(clock.now(), 3'000'000'000);
+  EXPECT_GT(clock.rejected(), before);
+  // A non-finite real-time factor is rejected too; the next good sample moves time on.
+  ASSERT_TRUE(send(3'100'000'000, std::nan("")));
+  EXPECT_EQ(clock.now(), 3'000'000'000);
+  ASSERT_TRUE(send(3'200'000'000, 4.0));
+  EXPECT_EQ(clock.now(), 3'200'000'000);
 }
 
 TEST_F(BusDds, BusClockWaitUntilReturnsFalseWhenStopped) {
@@ -238,6 +261,16 @@ TEST_F(BusDds, BusClockWaitUntilReturnsFalseWhenStopped) {
 TEST_F(BusDds, MakeClock) {
   Buses buses;
   auto sys = tp::bus::make_clock(*buses.a, "system");
-  EXPECT_GT(sys->now(), 1'600'000'000'000'000'000LL) << "system time since the epoch";
+  // The vehicle's clock is the monotonic one (a wall-clock step must change nothing).
+  const auto mono = [] {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  };
+  const auto before = mono();
+  const auto t = sys->now();
+  EXPECT_GE(t, before);
+  EXPECT_LE(t, mono());
+  EXPECT_DOUBLE_EQ(sys->future_tolerance_s(), 0.5);
   EXPECT_THROW(tp::bus::make_clock(*buses.a, "wall"), tp::bus::BusError);
 }

@@ -207,6 +207,8 @@ class RecordingDriver : public tp::drive::MotorDriver {
     return f;
   }
   std::string name() const override { return "recording"; }
+  std::uint32_t counts_per_rev() const override { return 4096; }
+  double command_timeout_s() const override { return 0.2; }
   struct Call {
     double left, right;
     bool enable;

@@ -298,7 +298,9 @@ TEST(RecorderExport, OneCsvPerTopicWithARowPerMessage) {
   const auto st = read_csv(dir / "csv" / "tp_guidance_path_status.csv");
   ASSERT_EQ(st.size(), 2u);
   EXPECT_EQ(st[1].size(), st[0].size());  // the quoted comma did not split the cell
-  EXPECT_EQ(st[1].back(), "refused, \"bad\" way point");
+  std::map<std::string, std::size_t> st_col;
+  for (std::size_t i = 0; i < st[0].size(); ++i) st_col[st[0][i]] = i;
+  EXPECT_EQ(st[1][st_col.at("reason")], "refused, \"bad\" way point");
   const auto wp = read_csv(dir / "csv" / "tp_mission_mission_waypoints.csv");
   ASSERT_EQ(wp.size(), 4u);
   EXPECT_EQ(wp[3][3], "2");    // index

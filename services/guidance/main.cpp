@@ -187,10 +187,13 @@ class GuidanceNode {
     tp::guidance::StepExtras extras;
     extras.region = &p_.region;
     // A latch motor_io has held for kDriveLatchGrace_s: the operator's start or resume needs one
-    // status cycle to reach motor_io and clear its startup latch.
+    // status cycle to reach motor_io and clear its startup latch. Both limits are wall time (N x
+    // as many bus seconds in free-running simulation at N x real time).
     extras.drive_stopped =
-        drive_latched_since_ >= 0 && tp::bus::age_s(now, drive_latched_since_) > kDriveLatchGrace_s;
-    extras.drive_silent = odo_age_.age_s(now) > p_.odometry_timeout_s;
+        drive_latched_since_ >= 0 &&
+        tp::bus::age_s(now, drive_latched_since_) > kDriveLatchGrace_s * ctx_.clock.real_time_factor();
+    extras.drive_silent =
+        odo_age_.age_s(now) > p_.odometry_timeout_s * ctx_.clock.real_time_factor();
     if (nav_) extras.slip = 0.5 * (std::abs(nav_->slip_left()) + std::abs(nav_->slip_right()));
     const auto out =
         exec_.step(x, y, yaw, nav_valid, dt > 0 ? dt : 1.0 / p_.rate_hz, link_age, extras);
@@ -257,7 +260,7 @@ class GuidanceNode {
   std::unique_ptr<tp::bus::Writer<tp::msg::PathStatus>> status_w_;
   std::optional<tp::msg::NavState> nav_;
   tp::bus::SampleAge nav_age_, link_age_, odo_age_;  // timeouts that hold at any sim speed
-  static constexpr double kDriveLatchGrace_s = 0.5;
+  static constexpr double kDriveLatchGrace_s = 1.0;  ///< wall seconds (x rtf in simulation)
   tp::time::Nanos drive_latched_since_ = -1;
   tp::safety::InputMonitor monitor_;
   tp::safety::InputGate gate_;

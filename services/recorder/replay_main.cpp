@@ -20,6 +20,7 @@
 #include <stdexcept>
 
 #include "bus/bus.hpp"
+#include "cli/cli.hpp"
 #include "recorder/replay.hpp"
 #include "recorder/tool_main.hpp"
 #include "recorder/topic_table.hpp"
@@ -61,13 +62,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--participant-profile", bus_opt.participant_profile,
                  "participant profile name in the XML file");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // --help is 0; every usage error is 2 (CLI11's own codes are 105-109).
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
+  // --help and --version are 0; every usage error is 2 (CLI11's own codes are 105-109).
+  TP_CLI_PARSE(app, argc, argv);
   const std::string refused = tp::recorder::check_replay_domain(
       app.count("--domain") ? std::optional<int>(bus_opt.domain_id) : std::nullopt,
       allow_production);

@@ -6,8 +6,8 @@ namespace tp::bus {
 
 BusClock::BusClock(Bus& bus) {
   const std::string me = bus.vehicle_id();
-  reader_ = bus.reader<msg::Clock>(
-      topic::kClock, qos::kClock, false, [this, me](dds::DataReader* r) {
+  reader_ =
+      bus.reader<msg::Clock>(topic::kClock, qos::kClock, false, [this, me](dds::DataReader* r) {
         msg::Clock c;
         dds::SampleInfo info;
         while (r->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {

@@ -29,11 +29,12 @@ class BusClock final : public time::Clock {
   bool shared_by_all_hosts() const override { return true; }
   /// Free-running simulation at N x real time: the processes' views of bus time differ by their
   /// wall delays x N, so a peer's stamp may be ahead of ours by that much: 0.5 s plus 0.5 s of
-  /// wall delay x N (measured: 2.5 s of spread at 5x on a loaded 2-core machine). Lock-step
-  /// simulation (issue 13) makes the spread zero.
+  /// wall delay x N (measured: 2.5 s of spread at 5x on a loaded 2-core machine). A lock-step
+  /// simulation would make the spread zero.
   double future_tolerance_s() const override;
   /// Clock samples rejected: another vehicle's, a jump ahead beyond kMaxStep_s, a bad factor.
   std::uint64_t rejected() const { return rejected_.load(); }
+
  private:
   std::atomic<time::Nanos> now_{-1};
   std::atomic<double> rtf_{1.0};

@@ -160,6 +160,10 @@ const std::string& config_dir() {
   return g_config_dir;
 }
 
+tp::safety::StampPolicy stamp_policy(const time::Clock& clock, double max_age_s) {
+  return {clock.future_tolerance_s(), max_age_s * clock.real_time_factor()};
+}
+
 double age_s(time::Nanos now, time::Nanos then) {
   if (then < 0) return std::numeric_limits<double>::infinity();
   return time::to_seconds(now - then);

@@ -15,6 +15,7 @@
 
 #include "bus/bus.hpp"
 #include "params/params.hpp"
+#include "safety/input_check.hpp"
 #include "time/clock.hpp"
 
 namespace CLI {
@@ -79,6 +80,12 @@ void run_periodic(time::Clock& clock, time::Nanos period, const std::atomic<bool
 /// The folder of the last --config file (or "." without one): relative paths in parameter files
 /// are taken against it.
 const std::string& config_dir();
+
+/// How a service judges a peer's stamp [s]: ahead of its clock by more than the clock's
+/// future_tolerance_s, or older on arrival than `max_age_s` of wall time (in free-running
+/// simulation at N x real time, N x as many bus seconds: the processes' views of bus time differ
+/// by their wall delays x N), and it is rejected.
+tp::safety::StampPolicy stamp_policy(const time::Clock& clock, double max_age_s);
 
 /// Seconds between two bus stamps, or +infinity when `then` is negative ("never").
 double age_s(time::Nanos now, time::Nanos then);

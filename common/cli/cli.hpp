@@ -34,8 +34,7 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv);
 }  // namespace tp::cli
 
 /// Replaces CLI11_PARSE: returns from main with 0 (help, version) or 2 (usage error).
-#define TP_CLI_PARSE(app, argc, argv)                                  \
-  do {                                                                 \
-    if (const auto tp_cli_rc_ = ::tp::cli::parse((app), (argc), (argv))) \
-      return *tp_cli_rc_;                                              \
+#define TP_CLI_PARSE(app, argc, argv)                                                        \
+  do {                                                                                       \
+    if (const auto tp_cli_rc_ = ::tp::cli::parse((app), (argc), (argv))) return *tp_cli_rc_; \
   } while (false)

@@ -8,9 +8,10 @@ namespace tp::config {
 using tp::params::require;
 
 const std::vector<std::string>& known_sections() {
-  static const std::vector<std::string> s = {
-      "vehicle.", "soil.",   "motor.",    "hose.",    "sensors.", "plant.",     "guidance.",
-      "control.", "fusion.", "motor_io.", "station.", "vision.",  "camera_sim.", "region.",  "mission."};
+  static const std::vector<std::string> s = {"vehicle.",    "soil.",     "motor.",    "hose.",
+                                             "sensors.",    "plant.",    "guidance.", "control.",
+                                             "fusion.",     "motor_io.", "station.",  "vision.",
+                                             "camera_sim.", "region.",   "mission."};
   return s;
 }
 
@@ -108,10 +109,7 @@ void MotorIoConfig::declare(tp::params::Registry& r) {
 tp::drive::Fence MotorIoConfig::fence() const {
   tp::drive::Fence f;
   f.enabled = true;
-  f.x_min_m = region.x_min_m;
-  f.x_max_m = region.x_max_m;
-  f.y_min_m = region.y_min_m;
-  f.y_max_m = region.y_max_m;
+  f.region = region;
   f.margin_m = region_margin_m;
   return f;
 }

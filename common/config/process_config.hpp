@@ -57,8 +57,8 @@ struct GuidanceConfig {
   tp::guidance::MissionLimits limits;    ///< "mission." (the station checks the same)
   double rate_hz = 20.0;
   double nav_timeout_s = 0.5;
-  double command_expiry_s = 2.0;      ///< operator commands older than this are refused [s]
-  double odometry_timeout_s = 0.5;    ///< no TrackOdometry for this long while running [s]
+  double command_expiry_s = 2.0;    ///< operator commands older than this are refused [s]
+  double odometry_timeout_s = 0.5;  ///< no TrackOdometry for this long while running [s]
 
   void declare(tp::params::Registry& r);
   void validate() const;

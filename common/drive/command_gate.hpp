@@ -73,8 +73,8 @@ class CommandGate {
 
   /// Clock seconds per wall second (>= 1): in free-running simulation at N x real time the
   /// processes' views of bus time differ by their wall delays x N, so the command timeout is
-  /// command_timeout_s of wall time, N x as many bus seconds (lock-step simulation, issue 13,
-  /// makes the spread zero). 1 on a vehicle.
+  /// command_timeout_s of wall time, N x as many bus seconds (a lock-step simulation would
+  /// make the spread zero). 1 on a vehicle.
   void set_timeout_scale(double clock_s_per_wall_s) {
     timeout_scale_ = clock_s_per_wall_s >= 1.0 ? clock_s_per_wall_s : 1.0;
   }

@@ -45,13 +45,6 @@ void MotorIoRules::validate() const {
                       "motor_io.command_expiry_s must be > 0");
 }
 
-bool Fence::inside(double x_m, double y_m) const {
-  if (!enabled) return true;
-  if (!std::isfinite(x_m) || !std::isfinite(y_m)) return false;
-  return x_m >= x_min_m - margin_m && x_m <= x_max_m + margin_m && y_m >= y_min_m - margin_m &&
-         y_m <= y_max_m + margin_m;
-}
-
 MotorIoStep::MotorIoStep(const DriveLimits& limits, const MotorIoRules& rules, const Fence& fence)
     : gate_(limits), rules_(rules), fence_(fence) {
   rules_.validate();
@@ -101,7 +94,6 @@ void MotorIoStep::latch(StopCause c, std::string why) {
 }
 
 MotorIoOutput MotorIoStep::step(double now_s, double dt_s) {
-  now_s_ = now_s;
   const double k = wall_scale_;
   const bool status_fresh = has_status_ && now_s - status_stamp_s_ <= rules_.status_timeout_s * k;
   const bool guidance_armed =

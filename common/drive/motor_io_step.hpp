@@ -24,6 +24,7 @@
 #include <string>
 
 #include "drive/command_gate.hpp"
+#include "guidance/region.hpp"
 #include "params/params.hpp"
 
 namespace tp::drive {
@@ -31,14 +32,14 @@ namespace tp::drive {
 /// Why the tracks are held at zero. Carried on the bus as TrackOdometry.stop_cause
 /// (DRIVE_STOP_* in idl/drive.idl: same values). Retired values are never reused.
 enum class StopCause : std::uint8_t {
-  None = 0,           ///< not stopped by a fault (may still be disarmed)
-  Startup = 1,        ///< motor_io (re)started: waiting for the operator
-  CommandStale = 2,   ///< no fresh track-speed command (controller dead, stopped or starved)
-  StatusStale = 3,    ///< no fresh mission status (guidance dead or stopped)
-  DriverFault = 4,    ///< the drive reported a fault
-  FeedbackLost = 5,   ///< no encoder feedback from the drive
-  Geofence = 6,       ///< the fused pose is outside the operating region + margin
-  NavInvalid = 7,     ///< no valid, fresh navigation for the geofence check while moving
+  None = 0,          ///< not stopped by a fault (may still be disarmed)
+  Startup = 1,       ///< motor_io (re)started: waiting for the operator
+  CommandStale = 2,  ///< no fresh track-speed command (controller dead, stopped or starved)
+  StatusStale = 3,   ///< no fresh mission status (guidance dead or stopped)
+  DriverFault = 4,   ///< the drive reported a fault
+  FeedbackLost = 5,  ///< no encoder feedback from the drive
+  Geofence = 6,      ///< the fused pose is outside the operating region + margin
+  NavInvalid = 7,    ///< no valid, fresh navigation for the geofence check while moving
 };
 const char* to_string(StopCause c);
 
@@ -46,29 +47,32 @@ const char* to_string(StopCause c);
 enum class MissionPhase { Other, Armed, Running, Paused };
 
 struct MotorIoRules {
-  double status_timeout_s = 1.0;   ///< guidance's PathStatus older than this: StatusStale [s]
-  double feedback_timeout_s = 0.5; ///< no drive feedback for this long while armed [s]
-  double command_expiry_s = 2.0;   ///< an operator command older than this arms nothing [s]
-  double nav_timeout_s = 0.5;      ///< pose for the geofence older than this: NavInvalid [s]
+  double status_timeout_s = 1.0;    ///< guidance's PathStatus older than this: StatusStale [s]
+  double feedback_timeout_s = 0.5;  ///< no drive feedback for this long while armed [s]
+  double command_expiry_s = 2.0;    ///< an operator command older than this arms nothing [s]
+  double nav_timeout_s = 0.5;       ///< pose for the geofence older than this: NavInvalid [s]
 
   void declare(tp::params::Registry& r, const std::string& prefix = "motor_io.");
   void validate() const;
 };
 
-/// An axis-aligned operating region with a margin, as motor_io enforces it [m, world frame].
+/// The operating region as motor_io enforces it: the region grown by margin_m [m, world frame].
 struct Fence {
   bool enabled = false;
-  double x_min_m = 0, x_max_m = 0, y_min_m = 0, y_max_m = 0;
+  tp::guidance::OperatingRegion region;
   double margin_m = 0.2;
-  bool inside(double x_m, double y_m) const;
+  /// Non-finite coordinates are outside (OperatingRegion::contains).
+  bool inside(double x_m, double y_m) const {
+    return !enabled || region.contains(x_m, y_m, margin_m);
+  }
 };
 
 struct MotorIoOutput {
-  GateOutput gate;            ///< what the drivers are told
-  bool armed = false;         ///< armed by operator + guidance and not latched
-  bool latched = false;       ///< a fault stop holds until the operator arms again
+  GateOutput gate;                    ///< what the drivers are told
+  bool armed = false;                 ///< armed by operator + guidance and not latched
+  bool latched = false;               ///< a fault stop holds until the operator arms again
   StopCause cause = StopCause::None;  ///< the latched cause (None when not latched)
-  std::string reason;         ///< for people: the cause with its figure
+  std::string reason;                 ///< for people: the cause with its figure
 };
 
 class MotorIoStep {
@@ -132,7 +136,6 @@ class MotorIoStep {
   bool has_feedback_ = false;
   double feedback_s_ = 0;
   std::string fault_;
-  double now_s_ = 0;
   double wall_scale_ = 1.0;
   double stale_latch_delay_s_ = 0.0;
   double stale_since_s_ = -1.0;

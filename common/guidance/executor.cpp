@@ -118,8 +118,8 @@ bool MissionExecutor::immobilised(double dt_s, double speed_m_s, double along_m,
                                   std::string* why) {
   win_t_s_ += dt_s;
   win_expected_m_ += std::max(0.0, speed_m_s) * dt_s;
-  slip_high_s_ = (std::isfinite(slip) && slip > params_.immobile_max_slip) ? slip_high_s_ + dt_s
-                                                                           : 0.0;
+  slip_high_s_ =
+      (std::isfinite(slip) && slip > params_.immobile_max_slip) ? slip_high_s_ + dt_s : 0.0;
   std::ostringstream w;
   w.precision(3);
   if (slip_high_s_ >= params_.immobile_window_s) {
@@ -130,7 +130,8 @@ bool MissionExecutor::immobilised(double dt_s, double speed_m_s, double along_m,
   }
   if (win_t_s_ < params_.immobile_window_s) return false;
   const double made = along_m - win_along0_m_;
-  const bool stuck = win_expected_m_ > 0.05 && made < params_.immobile_min_progress * win_expected_m_;
+  const bool stuck =
+      win_expected_m_ > 0.05 && made < params_.immobile_min_progress * win_expected_m_;
   if (stuck) {
     w << "immobilised: " << made << " m of progress in " << win_t_s_ << " s where the commanded "
       << "speed gives " << win_expected_m_ << " m (limit " << params_.immobile_min_progress * 100

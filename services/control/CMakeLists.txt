@@ -1,2 +1,2 @@
 add_executable(tp-control main.cpp)
-target_link_libraries(tp-control PRIVATE tp_bus tp_config tp_safety)
+target_link_libraries(tp-control PRIVATE tp_bus tp_config)

@@ -38,10 +38,9 @@ class ControlNode {
     const double dt = last_ < 0 ? 1.0 / p_.rate_hz : tp::time::to_seconds(now - last_);
     last_ = now;
     namespace topic = tp::bus::topic;
-    const double tol = ctx_.clock.future_tolerance_s();
     for (auto& n : nav_r_->take()) {
       if (!gate_.check(topic::kNavState, n.vehicle_id().to_string(), n.hdr().stamp_ns(), now,
-                       {tol, p_.nav_timeout_s}))
+                       tp::bus::stamp_policy(ctx_.clock, p_.nav_timeout_s)))
         continue;
       if (!tp::safety::all_finite({n.pose().yaw_rad(), n.speed_m_s(), n.yaw_rate_rad_s()})) {
         gate_.reject(topic::kNavState, tp::safety::Reject::NonFinite, now, "non-finite field");
@@ -52,7 +51,7 @@ class ControlNode {
     }
     for (auto& r : ref_r_->take()) {
       if (!gate_.check(topic::kGuidanceReference, r.vehicle_id().to_string(), r.hdr().stamp_ns(),
-                       now, {tol, p_.reference_timeout_s}))
+                       now, tp::bus::stamp_policy(ctx_.clock, p_.reference_timeout_s)))
         continue;
       if (!tp::safety::all_finite({r.speed_m_s(), r.heading_rad(), r.heading_rate_rad_s()}) ||
           std::abs(r.speed_m_s()) > 10.0 || std::abs(r.heading_rate_rad_s()) > 10.0) {

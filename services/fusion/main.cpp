@@ -53,7 +53,7 @@ class FusionNode {
     // Sensors may arrive late (fixes are replayed at their capture time, up to the EKF's replay
     // window); from the future (beyond the clock's tolerance) they are never believed: one fix
     // stamped a day ahead would otherwise hold the filter there and invalidate it for good.
-    const tp::safety::StampPolicy pol{ctx_.clock.future_tolerance_s(), kMaxSensorAge_s};
+    const auto pol = tp::bus::stamp_policy(ctx_.clock, kMaxSensorAge_s);
     for (auto& m : odo_r_->take()) {
       if (!gate_.check(topic::kTrackOdometry, m.vehicle_id().to_string(), m.hdr().stamp_ns(), now,
                        pol))

@@ -94,10 +94,12 @@ class GuidanceNode {
  private:
   /// The operator command expiry in clock seconds: command_expiry_s of wall time (at N x real
   /// time in simulation, N times as many bus seconds).
-  double expiry_s() const { return p_.command_expiry_s * ctx_.clock.real_time_factor(); }
+  double expiry_s() const {
+    return tp::bus::stamp_policy(ctx_.clock, p_.command_expiry_s).max_age_s;
+  }
 
   tp::safety::StampPolicy policy(double max_age_s) const {
-    return {ctx_.clock.future_tolerance_s(), max_age_s};
+    return tp::bus::stamp_policy(ctx_.clock, max_age_s);
   }
 
   bool nav_ok(tp::time::Nanos now) const {
@@ -126,9 +128,10 @@ class GuidanceNode {
         continue;
       odo_age_.taken(now, o.hdr().stamp_ns());
       if (!o.latched()) {
-        drive_latched_since_ = -1;
-      } else if (drive_latched_since_ < 0) {
-        drive_latched_since_ = now;
+        drive_latched_ = false;
+      } else if (!drive_latched_) {
+        drive_latched_ = true;
+        latched_age_.taken(now, now);
       }
     }
     for (const auto& m : mission_r_->take()) {
@@ -155,7 +158,7 @@ class GuidanceNode {
       // resume clicked during an outage, delivered when the link returns) is refused, and an
       // expired heartbeat does not count as contact.
       const bool fresh = gate_.check(topic::kMissionCommand, c.vehicle_id().to_string(),
-                                     c.hdr().stamp_ns(), now, policy(expiry_s()));
+                                     c.hdr().stamp_ns(), now, policy(p_.command_expiry_s));
       if (c.vehicle_id().to_string() != ctx_.bus.vehicle_id()) continue;
       if (c.command() == tp::msg::CMD_HEARTBEAT) {
         if (fresh) link_age_.taken(now, now);
@@ -187,13 +190,9 @@ class GuidanceNode {
     tp::guidance::StepExtras extras;
     extras.region = &p_.region;
     // A latch motor_io has held for kDriveLatchGrace_s: the operator's start or resume needs one
-    // status cycle to reach motor_io and clear its startup latch. Both limits are wall time (N x
-    // as many bus seconds in free-running simulation at N x real time).
-    extras.drive_stopped =
-        drive_latched_since_ >= 0 &&
-        tp::bus::age_s(now, drive_latched_since_) > kDriveLatchGrace_s * ctx_.clock.real_time_factor();
-    extras.drive_silent =
-        odo_age_.age_s(now) > p_.odometry_timeout_s * ctx_.clock.real_time_factor();
+    // status cycle to reach motor_io and clear its startup latch.
+    extras.drive_stopped = drive_latched_ && latched_age_.age_s(now) > kDriveLatchGrace_s;
+    extras.drive_silent = odo_age_.age_s(now) > p_.odometry_timeout_s;
     if (nav_) extras.slip = 0.5 * (std::abs(nav_->slip_left()) + std::abs(nav_->slip_right()));
     const auto out =
         exec_.step(x, y, yaw, nav_valid, dt > 0 ? dt : 1.0 / p_.rate_hz, link_age, extras);
@@ -260,8 +259,9 @@ class GuidanceNode {
   std::unique_ptr<tp::bus::Writer<tp::msg::PathStatus>> status_w_;
   std::optional<tp::msg::NavState> nav_;
   tp::bus::SampleAge nav_age_, link_age_, odo_age_;  // timeouts that hold at any sim speed
-  static constexpr double kDriveLatchGrace_s = 1.0;  ///< wall seconds (x rtf in simulation)
-  tp::time::Nanos drive_latched_since_ = -1;
+  static constexpr double kDriveLatchGrace_s = 0.5;
+  bool drive_latched_ = false;
+  tp::bus::SampleAge latched_age_;  // since motor_io's odometry first said latched
   tp::safety::InputMonitor monitor_;
   tp::safety::InputGate gate_;
   std::uint32_t last_command_id_ = 0;

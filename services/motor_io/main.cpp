@@ -66,21 +66,21 @@ class MotorIoNode {
 
  private:
   tp::safety::StampPolicy policy(double max_age_s) const {
-    return {ctx_.clock.future_tolerance_s(), max_age_s};
+    return tp::bus::stamp_policy(ctx_.clock, max_age_s);
   }
 
   void take_inputs(tp::time::Nanos now) {
     namespace topic = tp::bus::topic;
     for (const auto& s : status_r_->take()) {
       if (!gate_.check(topic::kPathStatus, s.vehicle_id().to_string(), s.hdr().stamp_ns(), now,
-                       policy(p_.rules.status_timeout_s * ctx_.clock.real_time_factor())))
+                       policy(p_.rules.status_timeout_s)))
         continue;
       core_.on_status(phase_of(s.state()), s.last_command_id(), s.last_command_accepted(),
                       tp::time::to_seconds(s.hdr().stamp_ns()));
     }
     for (const auto& c : op_r_->take()) {
-      if (!gate_.check(topic::kMissionCommand, c.vehicle_id().to_string(), c.hdr().stamp_ns(),
-                       now, policy(p_.rules.command_expiry_s * ctx_.clock.real_time_factor())))
+      if (!gate_.check(topic::kMissionCommand, c.vehicle_id().to_string(), c.hdr().stamp_ns(), now,
+                       policy(p_.rules.command_expiry_s)))
         continue;
       const auto k = c.command();
       core_.on_operator_command(
@@ -89,7 +89,7 @@ class MotorIoNode {
     }
     for (const auto& n : nav_r_->take()) {
       if (!gate_.check(topic::kNavState, n.vehicle_id().to_string(), n.hdr().stamp_ns(), now,
-                       policy(p_.rules.nav_timeout_s * ctx_.clock.real_time_factor())))
+                       policy(p_.rules.nav_timeout_s)))
         continue;
       if (!tp::safety::all_finite({n.pose().x_m(), n.pose().y_m()})) {
         gate_.reject(topic::kNavState, Reject::NonFinite, now, "non-finite pose");
@@ -100,7 +100,7 @@ class MotorIoNode {
     }
     for (const auto& c : cmd_r_->take()) {
       if (!gate_.check(topic::kTrackSpeedCommand, c.vehicle_id().to_string(), c.hdr().stamp_ns(),
-                       now, policy(p_.limits.command_timeout_s * ctx_.clock.real_time_factor())))
+                       now, policy(p_.limits.command_timeout_s)))
         continue;
       if (c.active() && !tp::safety::all_finite({c.left_rad_s(), c.right_rad_s()})) {
         gate_.reject(topic::kTrackSpeedCommand, Reject::NonFinite, now, "non-finite speed");

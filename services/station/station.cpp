@@ -267,8 +267,8 @@ bool Station::Impl::command_and_wait(std::uint8_t command, const std::string& mi
   // and the station may see the topic matched by motor_io before guidance's reader matches.
   const std::uint32_t id = send(command, mission_id);
   std::optional<msg::PathStatus> s;
-  const auto until = std::chrono::steady_clock::now() +
-                     std::chrono::duration<double>(p.answer_timeout_s);
+  const auto until =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(p.answer_timeout_s);
   while (!s && !ctx.stop.load() && std::chrono::steady_clock::now() < until) {
     s = wait_status([&](const msg::PathStatus& st) { return st.last_command_id() == id; }, 1.0);
     if (!s) send(command, mission_id, id);

@@ -1,5 +1,7 @@
 #include "sim/bench/bench_laws.hpp"
 
+#include <filesystem>
+
 #include "control/control_presets.hpp"
 #include "control/track_speed_controller.hpp"
 #include "guidance/path.hpp"
@@ -164,7 +166,12 @@ Contender tuned_contender(const TunedSet& tuned, const std::string& file) {
   c.kind = parse_law_kind(tuned.law);
   c.name = tuned.law + "_tuned";
   c.los_k = tuned.los_k;
-  c.doc = tuned.law + " with the parameters tp-tune found (" + file + ")";
+  // The page names the file as it stands in the source tree, not one machine's absolute path.
+  const auto in_tree = file.rfind("sim/bench/");
+  const std::string shown = in_tree != std::string::npos
+                                ? file.substr(in_tree)
+                                : std::filesystem::path(file).filename().string();
+  c.doc = tuned.law + " with the parameters tp-tune found (" + shown + ")";
   c.sets = law_stack_sets(c.kind);
   for (const auto& s : tuned.sets) (is_baseline_key(s) ? c.baseline_sets : c.sets).push_back(s);
   return c;

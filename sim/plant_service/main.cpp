@@ -88,7 +88,8 @@ class PlantNode {
       if (d.vehicle_id().to_string() != ctx_.bus.vehicle_id()) continue;
       if (!std::isfinite(d.left_rad_s()) || !std::isfinite(d.right_rad_s())) {
         ++bad_drive_;  // never let a NaN into the model: hold the motors instead
-        if (bad_drive_ % 100 == 1) std::cerr << "plant: non-finite motor drive set-point rejected\n";
+        if (bad_drive_ % 100 == 1)
+          std::cerr << "plant: non-finite motor drive set-point rejected\n";
         enable_ = false;
         continue;
       }

@@ -1,7 +1,7 @@
 // tp-soil-curve: writes the net-force-vs-slip curve (the paper's Fig. 11) that the plant's soil
 // model gives for a straight run, in the slip-curve file format control loads. It is what a
-// perfect identification on the simulated soil would find (issue: identification from logs is
-// a separate tool); control's default curve in simulation is this file.
+// perfect identification on the simulated soil would find (identification from logs is
+// a separate tool, tp-slip-ident); control's default curve in simulation is this file.
 #include <CLI/CLI.hpp>
 
 #include "cli/cli.hpp"

@@ -16,7 +16,7 @@ if(TARGET tp-vision AND TARGET tp-camera-sim AND TARGET tp_bus)
   add_dependencies(bench_vision_latency tp-plant tp-motor-io tp-fusion tp-guidance tp-control
                    tp-station tp-camera-sim tp-vision)
 endif()
-# System benchmarks (issue 5): bus chain latency, control-loop jitter, simulation speed, memory/CPU
+# System benchmarks: bus chain latency, control-loop jitter, simulation speed, memory/CPU
 # and start-up of the multi-process stack. Each takes --out FILE.md; a smoke test runs each briefly.
 if(TARGET tp_bus AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_bus_chain.cpp)
   add_executable(bench_bus_chain bench_bus_chain.cpp ../system/stack.cpp)

@@ -17,8 +17,8 @@
 #include <fastrtps/config.h>
 #include <CLI/CLI.hpp>
 
-#include "cli/cli.hpp"
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include "cli/cli.hpp"
 
 #include <array>
 #include <atomic>

@@ -2,8 +2,8 @@
 //
 // Bounds (max distance from the path, trackpilot defaults: tangent LOS with fillet corners, preset
 // "trackpilot", plant-model slip curve) were measured over sensor seeds 1-5 and set at about 1.5x
-// the worst seen, rounded up; README.md lists the measured values. Tightened in session 3 with
-// the fillet corners and the tuned preset (they were 0.02-0.06 m max, 0.01-0.035 m RMS). The 1.0 m
+// the worst seen, rounded up; README.md lists the measured values. Tightened with the fillet
+// corners and the tuned preset (they were 0.02-0.06 m max, 0.01-0.035 m RMS). The 1.0 m
 // circle at 0.1 m/s is the paper's headline: 0.1 m maximum error on the scale vehicle; trackpilot
 // must stay well under.
 #include <gtest/gtest.h>

@@ -1,10 +1,10 @@
-// Issue 5's aim as a test: on the 1.0 m circle at 0.1 m/s (Fig. 16), trackpilot's maximum error
+// The comparison's aim as a test: on the 1.0 m circle at 0.1 m/s (Fig. 16), trackpilot's maximum error
 // well under the paper's 0.1 m, and its RMS error at least 2x lower than the paper's controller and
 // than every baseline, all in the same in-process plant (sim/bench).
 //
 // Measured (nominal plant, sensor seed 7 of deploy/config/sim.yaml; tp-compare), RMS / max
 // cross-track error [m], with trackpilot's fillet corners and curvature feed-forward (guidance.
-// corner_model) and the tuned default preset, both since session 3:
+// corner_model) and the tuned default preset:
 //   paper_sim 0.312 / 0.404, paper_exp 0.261 / 0.330,
 //   trackpilot (default preset, K = 1)      0.0029 / 0.007  (trackpilot_start gains: 0.0167)
 //   rpp 0.0083, stanley 0.0048, los_kinematic 0.0213 (library defaults)

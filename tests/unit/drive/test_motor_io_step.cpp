@@ -149,8 +149,7 @@ TEST(MotorIoStep, DriverFaultAndLostFeedbackLatch) {
 TEST(MotorIoStep, GeofenceLatchesOutsideRegionPlusMargin) {
   tp::drive::Fence fence;
   fence.enabled = true;
-  fence.x_max_m = 6.0;
-  fence.y_max_m = 3.7;
+  fence.region = {0.0, 6.0, 0.0, 3.7};
   fence.margin_m = 0.3;
   Loop l(fence);
   l.core.on_pose(1.0, 1.0, true, l.t);
@@ -187,8 +186,7 @@ TEST(MotorIoStep, NormalDisarmIsNoFaultButArmingAgainNeedsTheOperator) {
 TEST(MotorIoStep, FenceTreatsNonFiniteAsOutside) {
   tp::drive::Fence f;
   f.enabled = true;
-  f.x_max_m = 1;
-  f.y_max_m = 1;
+  f.region = {0.0, 1.0, 0.0, 1.0};
   f.margin_m = 0;
   EXPECT_TRUE(f.inside(0.5, 0.5));
   EXPECT_FALSE(f.inside(std::nan(""), 0.5));

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "time/clock.hpp"
 
@@ -29,8 +30,10 @@ class MotorDriver {
   /// Commands the sprocket speeds [rad/s], forward positive. `enable` false means power the
   /// drivers down (coast/brake per hardware); the speeds are then ignored.
   virtual void command(double left_rad_s, double right_rad_s, bool enable) = 0;
-  /// The newest feedback since the last call, or nothing if none arrived.
-  virtual std::optional<Feedback> read() = 0;
+  /// Every feedback reading since the last call, oldest first (empty if none arrived): each
+  /// becomes one TrackOdometry sample, so the odometry keeps the encoders' rate whatever the
+  /// phase between the drive loop and the drive.
+  virtual std::vector<Feedback> read() = 0;
   /// Backend name for logs and health ("sim", "bldc-can", ...).
   virtual std::string name() const = 0;
   /// Encoder resolution at the sprocket [counts/rev]; 0 until known.

@@ -126,27 +126,27 @@ class MotorIoNode {
     }
     take_inputs(now);
     // Feedback first, so that a fault in it latches in this step.
-    const auto fb = driver_.read();
-    if (fb) core_.on_feedback(now_s, fb->fault);
+    const auto feedback = driver_.read();
+    for (const auto& f : feedback) core_.on_feedback(now_s, f.fault);
     const auto out = core_.step(now_s, dt > 0 ? dt : 1.0 / p_.rate_hz);
     driver_.command(out.gate.left_rad_s, out.gate.right_rad_s, out.gate.enable);
     if (out.latched && out.cause != last_cause_) {
       std::cerr << "motor_io: tracks stopped and latched: " << out.reason << "\n";
     }
     last_cause_ = out.latched ? out.cause : tp::drive::StopCause::None;
-    if (fb) {
-      const double cpr = std::max<std::uint32_t>(driver_.counts_per_rev(), 1);
+    const double cpr = std::max<std::uint32_t>(driver_.counts_per_rev(), 1);
+    for (const auto& fb : feedback) {
       tp::msg::TrackOdometry o;
-      o.left_rad_s(fb->left_rad_s);
-      o.right_rad_s(fb->right_rad_s);
-      o.left_rad(2 * M_PI * static_cast<double>(fb->left_counts) / cpr);
-      o.right_rad(2 * M_PI * static_cast<double>(fb->right_counts) / cpr);
+      o.left_rad_s(fb.left_rad_s);
+      o.right_rad_s(fb.right_rad_s);
+      o.left_rad(2 * M_PI * static_cast<double>(fb.left_counts) / cpr);
+      o.right_rad(2 * M_PI * static_cast<double>(fb.right_counts) / cpr);
       o.cmd_left_rad_s(out.gate.left_rad_s);
       o.cmd_right_rad_s(out.gate.right_rad_s);
       o.gate_state(static_cast<std::uint8_t>(out.gate.state));
       o.latched(out.latched);
       o.stop_cause(static_cast<std::uint8_t>(out.cause));
-      odo_w_->publish(o, fb->stamp_ns);
+      odo_w_->publish(o, fb.stamp_ns);
     }
     for (const auto& [stamp, rate] : gyro_.read()) {
       tp::msg::YawRate y;
@@ -154,7 +154,8 @@ class MotorIoNode {
       yaw_w_->publish(y, stamp);
     }
     const auto rejected = monitor_.recent(now);
-    if (!fb && tp::bus::age_s(now, last_feedback_) > p_.rules.feedback_timeout_s && now > 0) {
+    if (feedback.empty() && tp::bus::age_s(now, last_feedback_) > p_.rules.feedback_timeout_s &&
+        now > 0) {
       health_.set(tp::msg::HEALTH_ERROR, "no feedback from the " + driver_.name() + " drivers");
     } else if (out.latched && out.cause != tp::drive::StopCause::Startup) {
       health_.set(tp::msg::HEALTH_WARN, std::string("tracks latched (") +
@@ -169,7 +170,7 @@ class MotorIoNode {
     } else {
       health_.set(tp::msg::HEALTH_OK, "");
     }
-    if (fb) last_feedback_ = now;
+    if (!feedback.empty()) last_feedback_ = now;
     health_.step(now);
   }
 

@@ -19,8 +19,8 @@ void SimDriver::command(double left_rad_s, double right_rad_s, bool enable) {
   drive_w_->publish(d, std::max<time::Nanos>(clock_.now(), 0));
 }
 
-std::optional<tp::drive::Feedback> SimDriver::read() {
-  std::optional<tp::drive::Feedback> out;
+std::vector<tp::drive::Feedback> SimDriver::read() {
+  std::vector<tp::drive::Feedback> out;
   for (const auto& f : feedback_r_->take()) {
     if (f.vehicle_id().to_string() != vehicle_id_ || !std::isfinite(f.left_rad_s()) ||
         !std::isfinite(f.right_rad_s()) || f.counts_per_rev() == 0) {
@@ -35,7 +35,7 @@ std::optional<tp::drive::Feedback> SimDriver::read() {
     fb.right_rad_s = f.right_rad_s();
     fb.fault = f.fault().to_string();
     counts_per_rev_ = f.counts_per_rev();
-    out = fb;
+    out.push_back(fb);
   }
   return out;
 }

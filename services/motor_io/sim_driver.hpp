@@ -19,7 +19,7 @@ class SimDriver final : public tp::drive::MotorDriver {
   /// (0.25 s by default): the driver-side command timeout of the MotorDriver interface.
   double command_timeout_s() const override { return 0.25; }
   void command(double left_rad_s, double right_rad_s, bool enable) override;
-  std::optional<tp::drive::Feedback> read() override;
+  std::vector<tp::drive::Feedback> read() override;
   std::string name() const override { return "sim"; }
   std::uint32_t counts_per_rev() const override { return counts_per_rev_; }
   /// Feedback samples rejected (another vehicle's, non-finite) since the start.

@@ -200,11 +200,11 @@ class RecordingDriver : public tp::drive::MotorDriver {
   void command(double left_rad_s, double right_rad_s, bool enable) override {
     calls.push_back({left_rad_s, right_rad_s, enable});
   }
-  std::optional<tp::drive::Feedback> read() override {
+  std::vector<tp::drive::Feedback> read() override {
     tp::drive::Feedback f;
     f.stamp_ns = 1'000'000'000;
     f.left_rad_s = calls.empty() ? 0.0 : calls.back().left;
-    return f;
+    return {f};
   }
   std::string name() const override { return "recording"; }
   std::uint32_t counts_per_rev() const override { return 4096; }
@@ -228,6 +228,6 @@ TEST(MotorDriver, GateOutputDrivesADriver) {
   ASSERT_EQ(d.calls.size(), 1u);
   EXPECT_DOUBLE_EQ(d.calls[0].right, 1.5);
   EXPECT_TRUE(d.calls[0].enable);
-  EXPECT_DOUBLE_EQ(driver.read()->left_rad_s, 1.0);
+  EXPECT_DOUBLE_EQ(driver.read().at(0).left_rad_s, 1.0);
   EXPECT_EQ(driver.name(), "recording");
 }

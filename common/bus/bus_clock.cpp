@@ -14,8 +14,11 @@ BusClock::BusClock(Bus& bus) {
           if (!info.valid_data) continue;
           const time::Nanos t = c.hdr().stamp_ns(), cur = now_.load();
           const double f = c.real_time_factor();
-          if (c.vehicle_id().to_string() != me || !(f >= 0.0 && f <= 10000.0) || t < 0 ||
-              (cur >= 0 && time::to_seconds(t - cur) > kMaxStep_s)) {
+          if (c.vehicle_id().to_string() != me || !(f >= 0.0 && f <= 10000.0) || t < 0) {
+            rejected_.fetch_add(1);
+            continue;
+          }
+          if (cur >= 0 && time::to_seconds(t - cur) > kMaxStep_s && !confirms_jump(t)) {
             rejected_.fetch_add(1);
             continue;
           }
@@ -27,6 +30,20 @@ BusClock::BusClock(Bus& bus) {
         }
         tick_.notify();
       });
+}
+
+bool BusClock::confirms_jump(time::Nanos t) {
+  // A run of samples, each within kMaxStep_s after the one before, is the plant's clock seen
+  // again after an outage; a lone far-future sample never starts such a run that holds.
+  if (jump_run_ > 0 && t > jump_last_ && time::to_seconds(t - jump_last_) <= kMaxStep_s) {
+    ++jump_run_;
+  } else {
+    jump_run_ = 1;
+  }
+  jump_last_ = t;
+  if (jump_run_ < kConfirmSamples) return false;
+  jump_run_ = 0;
+  return true;
 }
 
 double BusClock::future_tolerance_s() const {

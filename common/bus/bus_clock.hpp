@@ -13,11 +13,14 @@ namespace tp::bus {
 
 /// Only the clock of this bus's vehicle id is followed (two simulated vehicles may share a
 /// domain). A sample more than kMaxStep_s ahead of the current time is rejected and counted
-/// (one far-future sample would otherwise freeze every service that waits on the clock), as is
-/// a non-finite or out-of-range real-time factor.
+/// (one far-future sample would otherwise freeze every service that waits on the clock) until
+/// kConfirmSamples samples in a row, each within kMaxStep_s of the one before, confirm the new
+/// time: a reader that was cut off from the plant (a tether outage) follows again when the link
+/// returns. A non-finite or out-of-range real-time factor is rejected too.
 class BusClock final : public time::Clock {
  public:
   static constexpr double kMaxStep_s = 5.0;
+  static constexpr int kConfirmSamples = 5;
   explicit BusClock(Bus& bus);
   /// Simulation time [ns] of the newest clock sample, or -1 before the first one.
   time::Nanos now() const override { return now_.load(); }
@@ -39,6 +42,10 @@ class BusClock final : public time::Clock {
   std::atomic<time::Nanos> now_{-1};
   std::atomic<double> rtf_{1.0};
   std::atomic<std::uint64_t> rejected_{0};
+  // Only the reader's listener thread touches these.
+  bool confirms_jump(time::Nanos t);
+  int jump_run_ = 0;
+  time::Nanos jump_last_ = 0;
   Notifier tick_;
   std::unique_ptr<Reader<msg::Clock>> reader_;
 };

@@ -57,8 +57,10 @@ struct GuidanceConfig {
   tp::guidance::MissionLimits limits;    ///< "mission." (the station checks the same)
   double rate_hz = 20.0;
   double nav_timeout_s = 0.5;
-  double command_expiry_s = 2.0;    ///< operator commands older than this are refused [s]
-  double odometry_timeout_s = 0.5;  ///< no TrackOdometry for this long while running [s]
+  double command_expiry_s = 2.0;  ///< operator commands older than this are refused [s]
+  /// No TrackOdometry for this long while running pauses [s]. A dead motor_io is stopped first by
+  /// the drive's own command timeout; this pause is the second line, so it waits out a stall.
+  double odometry_timeout_s = 1.0;
 
   void declare(tp::params::Registry& r);
   void validate() const;

@@ -191,6 +191,10 @@ class GuidanceNode {
     extras.region = &p_.region;
     // A latch motor_io has held for kDriveLatchGrace_s: the operator's start or resume needs one
     // status cycle to reach motor_io and clear its startup latch.
+    // The grace runs from the later of the latch and the start of running.
+    const bool running = exec_.state() == tp::guidance::State::Running;
+    if (running && !was_running_) latched_age_.taken(now, now);
+    was_running_ = running;
     extras.drive_stopped = drive_latched_ && latched_age_.age_s(now) > kDriveLatchGrace_s;
     extras.drive_silent = odo_age_.age_s(now) > p_.odometry_timeout_s;
     if (nav_) extras.slip = 0.5 * (std::abs(nav_->slip_left()) + std::abs(nav_->slip_right()));
@@ -260,7 +264,7 @@ class GuidanceNode {
   std::optional<tp::msg::NavState> nav_;
   tp::bus::SampleAge nav_age_, link_age_, odo_age_;  // timeouts that hold at any sim speed
   static constexpr double kDriveLatchGrace_s = 0.5;
-  bool drive_latched_ = false;
+  bool drive_latched_ = false, was_running_ = false;
   tp::bus::SampleAge latched_age_;  // since motor_io's odometry first said latched
   tp::safety::InputMonitor monitor_;
   tp::safety::InputGate gate_;

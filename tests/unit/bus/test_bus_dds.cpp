@@ -241,6 +241,14 @@ TEST_F(BusDds, BusClockFollowsClockSamplesAndWaitUntilReturnsAtTheTarget) {
   EXPECT_EQ(clock.now(), 3'000'000'000);
   ASSERT_TRUE(send(3'200'000'000, 4.0));
   EXPECT_EQ(clock.now(), 3'200'000'000);
+  // After an outage (the plant 60 s further on), a run of consecutive samples is followed.
+  const tp::time::Nanos back = 63'200'000'000;
+  for (int i = 0; i < tp::bus::BusClock::kConfirmSamples - 1; ++i) {
+    ASSERT_TRUE(send(back + i * 10'000'000, 4.0));
+    EXPECT_EQ(clock.now(), 3'200'000'000) << "not yet confirmed after " << i + 1 << " samples";
+  }
+  ASSERT_TRUE(send(back + 100'000'000, 4.0));
+  EXPECT_EQ(clock.now(), back + 100'000'000);
 }
 
 TEST_F(BusDds, BusClockWaitUntilReturnsFalseWhenStopped) {

@@ -1,5 +1,7 @@
 #include "bus/mission_convert.hpp"
 
+#include "guidance/executor.hpp"
+
 namespace tp::bus {
 
 using tp::guidance::Law;
@@ -57,6 +59,12 @@ tp::guidance::Mission from_msg(const msg::Mission& in) {
   m.link_loss_timeout_s = in.link_loss_timeout_s();
   tp::guidance::validate_mission(m);
   return m;
+}
+
+const char* stop_cause_name(std::uint8_t c) {
+  // The same values as tp::guidance::Cause (executor.hpp), whose names these are.
+  if (c > msg::STOP_DRIVE_SILENT) return "unknown";
+  return tp::guidance::to_string(static_cast<tp::guidance::Cause>(c));
 }
 
 const char* mission_state_name(std::uint8_t s) {

@@ -14,6 +14,8 @@ tp::guidance::Mission from_msg(const msg::Mission& m);
 
 /// Name of a MS_* mission state, a CMD_* command and a HEALTH_* state.
 const char* mission_state_name(std::uint8_t state);
+/// PathStatus.stop_cause (STOP_*) as a word: "none", "operator", "nav lost", "link lost", ...
+const char* stop_cause_name(std::uint8_t cause);
 const char* command_name(std::uint8_t command);
 const char* health_name(std::uint8_t state);
 

@@ -189,9 +189,9 @@ class GuidanceNode {
     const double link_age = link_age_.any() ? std::max(0.0, link_age_.age_s(now)) : 0.0;
     tp::guidance::StepExtras extras;
     extras.region = &p_.region;
-    // A latch motor_io has held for kDriveLatchGrace_s: the operator's start or resume needs one
-    // status cycle to reach motor_io and clear its startup latch.
-    // The grace runs from the later of the latch and the start of running.
+    // A latch motor_io has held for kDriveLatchGrace_s since the later of the latch and the start
+    // of running: the operator's start or resume needs one status cycle to reach motor_io and
+    // clear its startup latch.
     const bool running = exec_.state() == tp::guidance::State::Running;
     if (running && !was_running_) latched_age_.taken(now, now);
     was_running_ = running;

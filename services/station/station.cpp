@@ -127,7 +127,7 @@ std::string describe(const msg::PathStatus& s) {
 }
 
 bool paused_by_link_loss(const msg::PathStatus& s) {
-  return s.state() == msg::MS_PAUSED && s.reason().to_string().rfind("link lost", 0) == 0;
+  return s.state() == msg::MS_PAUSED && s.stop_cause() == msg::STOP_LINK_LOST;
 }
 
 Station::Impl::Impl(bus::ServiceContext& c, const StationParams& params)

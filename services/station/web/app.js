@@ -221,6 +221,7 @@ function render(state) {
   setText('xte', st ? fmt(st.cross_track_m, 3) : '-');
   setText('heading-err', st && st.heading_error_rad !== null ? fmt(st.heading_error_rad * DEG, 1) : '-');
   setText('reason', st && st.reason ? st.reason : '-');
+  setText('stop_cause', st && st.stop_cause && st.stop_cause !== 'none' ? st.stop_cause : '-');
 
   const n = state.nav;
   setText('nav-x', n ? fmt(n.x_m, 3) : '-');

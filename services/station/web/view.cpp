@@ -139,6 +139,7 @@ json state_json(const Snapshot& s, const WebParams& wp, double link_timeout_s) {
                    {"last_command_id", st.last_command_id()},
                    {"last_command_accepted", st.last_command_accepted()},
                    {"reason", text(st.reason().to_string())},
+                   {"stop_cause", bus::stop_cause_name(st.stop_cause())},
                    {"stamp_s", time::to_seconds(st.hdr().stamp_ns())},
                    {"wall_age_s", wall_age(s.status_wall, wall)}};
     j["link"] = {{"ok", wall_age(s.status_wall, wall) <= link_timeout_s},

@@ -238,3 +238,91 @@ TEST(Executor, CommandNamesRoundTrip) {
   EXPECT_FALSE(tg::parse_command("launch").has_value());
   EXPECT_STREQ(tg::to_string(State::Completed), "completed");
 }
+
+// The typed causes of self-stops: the station reads these, never the prose.
+TEST(Executor, StopsCarryTypedCauses) {
+  auto ex = running();
+  EXPECT_EQ(ex.cause(), tg::Cause::None);
+  ex.step(0.1, 0, 0, false, 0.1);
+  EXPECT_EQ(ex.state(), State::Paused);
+  EXPECT_EQ(ex.cause(), tg::Cause::NavLost);
+  EXPECT_TRUE(ex.command(Command::Resume, true).accepted);
+  EXPECT_EQ(ex.cause(), tg::Cause::None);
+  ex.step(0.1, 0, 0, true, 0.1, 100.0);  // the mission's link-loss timeout is 5 s
+  EXPECT_EQ(ex.cause(), tg::Cause::LinkLost);
+  EXPECT_TRUE(ex.command(Command::Abort, true).accepted);
+  EXPECT_EQ(ex.cause(), tg::Cause::Operator);
+}
+
+TEST(Executor, DriveLatchedOrSilentPausesUntilResumed) {
+  auto ex = running();
+  tg::StepExtras e;
+  e.drive_stopped = true;
+  auto out = ex.step(0.1, 0, 0, true, 0.1, 0.0, e);
+  EXPECT_FALSE(out.active);
+  EXPECT_EQ(ex.state(), State::Paused);
+  EXPECT_EQ(ex.cause(), tg::Cause::Drive);
+  // The drive clears by itself: still paused, the operator resumes.
+  out = ex.step(0.1, 0, 0, true, 0.1);
+  EXPECT_EQ(ex.state(), State::Paused);
+  EXPECT_TRUE(ex.command(Command::Resume, true).accepted);
+  e = {};
+  e.drive_silent = true;
+  ex.step(0.1, 0, 0, true, 0.1, 0.0, e);
+  EXPECT_EQ(ex.cause(), tg::Cause::DriveSilent);
+}
+
+TEST(Executor, HoldsAtTheRegionBoundaryAndRefusesToResumeOutside) {
+  auto ex = running();
+  const tg::OperatingRegion region{-1.0, 0.5, -1.0, 1.0};
+  tg::StepExtras e;
+  e.region = &region;
+  EXPECT_TRUE(ex.step(0.4, 0, 0, true, 0.1, 0.0, e).active);
+  const auto out = ex.step(0.51, 0, 0, true, 0.1, 0.0, e);
+  EXPECT_FALSE(out.active);
+  EXPECT_EQ(out.reference.speed_m_s, 0.0);
+  EXPECT_EQ(ex.cause(), tg::Cause::Geofence);
+  const auto r = ex.command(Command::Resume, true);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("outside the operating region"), std::string::npos) << r.reason;
+  EXPECT_TRUE(ex.command(Command::Abort, true).accepted);
+}
+
+TEST(Executor, NoProgressForTheWindowFailsAsImmobilised) {
+  tg::ExecutorParams p;
+  p.immobile_window_s = 20;
+  p.immobile_min_progress = 0.2;
+  tg::MissionExecutor ex(tg::GuidanceParams{}, p);
+  ASSERT_TRUE(ex.load(line()).accepted);
+  ASSERT_TRUE(ex.command(Command::Arm, true).accepted);
+  ASSERT_TRUE(ex.command(Command::Start, true).accepted);
+  // Tracks turning, vehicle stuck at the start (the soil c -50 % case).
+  double t = 0;
+  for (; t < 19.9 && ex.state() == State::Running; t += 0.1) ex.step(0.0, 0, 0, true, 0.1);
+  EXPECT_EQ(ex.state(), State::Running) << "not before the window is over";
+  for (; t < 21 && ex.state() == State::Running; t += 0.1) ex.step(0.0, 0, 0, true, 0.1);
+  EXPECT_EQ(ex.state(), State::Failed);
+  EXPECT_EQ(ex.cause(), tg::Cause::Immobilised);
+  EXPECT_NE(ex.reason().find("immobilised"), std::string::npos) << ex.reason();
+}
+
+TEST(Executor, SlipAboveTheLimitForTheWindowFailsAsImmobilised) {
+  tg::ExecutorParams p;
+  p.immobile_window_s = 5;
+  p.immobile_max_slip = 0.4;
+  tg::MissionExecutor ex(tg::GuidanceParams{}, p);
+  ASSERT_TRUE(ex.load(line()).accepted);
+  ASSERT_TRUE(ex.command(Command::Arm, true).accepted);
+  ASSERT_TRUE(ex.command(Command::Start, true).accepted);
+  tg::StepExtras e;
+  e.slip = 0.35;  // below the limit: runs on while moving
+  double x = 0;
+  for (int i = 0; i < 60; ++i) ex.step(x += 0.01, 0, 0, true, 0.1, 0.0, e);
+  EXPECT_EQ(ex.state(), State::Running);
+  e.slip = 0.5;
+  for (int i = 0; i < 60 && ex.state() == State::Running; ++i) {
+    ex.step(x += 0.001, 0, 0, true, 0.1, 0.0, e);
+  }
+  EXPECT_EQ(ex.state(), State::Failed);
+  EXPECT_EQ(ex.cause(), tg::Cause::Immobilised);
+}

@@ -3,6 +3,7 @@
 #include <sstream>
 #include <thread>
 
+#include "drive/motor_io_step.hpp"
 #include "station/station_impl.hpp"
 
 namespace tp::station {
@@ -140,6 +141,7 @@ Station::Impl::Impl(bus::ServiceContext& c, const StationParams& params)
   nav_r = b.reader<msg::NavState>(bus::topic::kNavState, bus::qos::kState);
   ref_r = b.reader<msg::GuidanceReference>(bus::topic::kGuidanceReference, bus::qos::kState);
   truth_r = b.reader<msg::PlantTruth>(bus::topic::kPlantTruth, bus::qos::kState);
+  drive_r = b.reader<msg::TrackOdometry>(bus::topic::kTrackOdometry, bus::qos::kSensors, false);
 }
 
 namespace {
@@ -285,7 +287,44 @@ bool Station::Impl::command_and_wait(std::uint8_t command, const std::string& mi
   }
   std::cerr << "station: " << bus::command_name(command) << " accepted (state "
             << bus::mission_state_name(s->state()) << ")\n";
-  return true;
+  const bool arming =
+      command == msg::CMD_ARM || command == msg::CMD_START || command == msg::CMD_RESUME;
+  return !arming || wait_drive_armed(command, mission_id, id);
+}
+
+bool Station::Impl::wait_drive_armed(std::uint8_t command, const std::string& mission_id,
+                                     std::uint32_t id) {
+  // motor_io arms only on the operator's command itself (it reads MissionCommand as well) and its
+  // reader may match later than guidance's: the same command is re-sent each second until
+  // motor_io's odometry says it is no longer latched. Guidance takes the repeat as a no-op.
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto until = t0 + std::chrono::duration<double>(p.answer_timeout_s);
+  auto next_send = t0 + std::chrono::seconds(1);
+  bool seen = false;
+  std::uint8_t cause = 0;
+  std::uint64_t gen = ctx.bus.notifier().generation();
+  while (!ctx.stop.load() && std::chrono::steady_clock::now() < until) {
+    for (const auto& o : drive_r->take()) {
+      if (o.vehicle_id().to_string() != ctx.bus.vehicle_id()) continue;
+      if (!o.latched()) return true;
+      seen = true;
+      cause = o.stop_cause();
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (!seen && now - t0 > std::chrono::seconds(3)) {
+      std::cerr << "station: no track odometry from motor_io: cannot confirm the drive armed\n";
+      return true;
+    }
+    if (now >= next_send) {
+      send(command, mission_id, id);
+      next_send = now + std::chrono::seconds(1);
+    }
+    gen = ctx.bus.notifier().wait(gen, std::chrono::milliseconds(100));
+  }
+  std::cerr << "station: '" << bus::command_name(command)
+            << "' accepted by guidance, but motor_io still holds the tracks ("
+            << tp::drive::to_string(static_cast<tp::drive::StopCause>(cause)) << ")\n";
+  return false;
 }
 
 int Station::Impl::upload(const tp::guidance::Mission& m) {

@@ -76,6 +76,8 @@ struct Station::Impl {
   // Only for the monitor's warnings (lost fix, motor_io failsafe); made by watch_vehicle().
   std::unique_ptr<bus::Reader<msg::PoseFix>> fix_r;
   std::unique_ptr<bus::Reader<msg::TrackOdometry>> odo_r;
+  /// motor_io's latch, for confirming that an arming command reached the drive.
+  std::unique_ptr<bus::Reader<msg::TrackOdometry>> drive_r;
   std::map<std::string, msg::Health> health;
   std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
   MonitorModel model;
@@ -116,6 +118,9 @@ struct Station::Impl {
   bool wait_guidance();
   /// Sends a command and waits for guidance to answer it; prints the refusal reason.
   bool command_and_wait(std::uint8_t command, const std::string& mission_id);
+  /// After guidance accepted Arm/Start/Resume `id`: re-sends it until motor_io's odometry shows
+  /// the tracks no longer latched (true), or answer_timeout_s passes (false, with the cause).
+  bool wait_drive_armed(std::uint8_t command, const std::string& mission_id, std::uint32_t id);
   int upload(const tp::guidance::Mission& m);
 
   /// Waits (wall limit `timeout_s`) until NavState has been valid for `settle_s` of bus time.

@@ -55,10 +55,12 @@ int main(int argc, char** argv) {
         monitor = app.add_subcommand("monitor", "print vehicle state until Ctrl-C");
         run->add_option("--web", run_web_port, "also serve the web page on this port (0: any)")
             ->check(CLI::Range(0, 65535));
+        tp::station::add_web_options(*run, web_params);
         serve = app.add_subcommand("serve", "serve the web page (map, status, health, commands)");
         serve->add_option("--port", web_port, "TCP port (0: any free port, printed)")
             ->check(CLI::Range(0, 65535));
         serve->add_option("--bind", web_bind, "address to listen on (default 127.0.0.1)");
+        tp::station::add_web_options(*serve, web_params);
         serve->add_option("--mission", mission_file, "mission file the page shows and uploads")
             ->check(CLI::ExistingFile);
         validate = app.add_subcommand("validate",

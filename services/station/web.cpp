@@ -664,8 +664,8 @@ int WebServer::start(const std::string& bind, int port) {
   if (!web::is_loopback_address(bind) && !s.auth.enabled()) {
     throw WebConfigError("--bind " + bind +
                          " is not a loopback address: the page then needs authentication, an "
-                         "auth file (station.web.auth_file, e.g. --set "
-                         "station.web.auth_file=FILE; format in --print-params)");
+                         "auth file (--auth-file FILE or station.web.auth_file; format in "
+                         "--help)");
   }
   // A browser that closes its connection mid-answer must not end the station.
   std::signal(SIGPIPE, SIG_IGN);

@@ -4,6 +4,7 @@
 # file and a bad parameter exit 2, the code systemd's RestartPreventExitStatus=2 recognises.
 set -u
 bin="$1"
+src="${2:-}"
 fail=0
 versions=()
 check() {  # expected-code description command...
@@ -35,6 +36,14 @@ check 2 "motor_io unknown parameter" timeout 20 "$bin/tp-motor-io" --set no.such
 check 2 "motor_io out-of-range parameter" timeout 20 "$bin/tp-motor-io" --set motor_io.rate_hz=-5
 check 2 "control bad --clock" timeout 20 "$bin/tp-control" --clock sundial
 check 2 "guidance bad domain" timeout 20 "$bin/tp-guidance" --domain 999
+# The web page off loopback needs an auth file; a missing one is a parameter error.
+if [ -n "$src" ]; then
+  prof="$src/deploy/dds/trackpilot.xml"
+  check 2 "station serve off loopback without --auth-file" timeout 20 "$bin/tp-station" serve \
+    --bind 0.0.0.0 --port 0 --domain 229 --profile "$prof"
+  check 2 "station serve --auth-file missing" timeout 20 "$bin/tp-station" serve \
+    --bind 0.0.0.0 --port 0 --domain 229 --profile "$prof" --auth-file /nonexistent/auth
+fi
 distinct="$(printf '%s\n' "${versions[@]}" | sort -u | wc -l)"
 if [ "$distinct" != 1 ]; then
   echo "FAIL: binaries print $distinct different versions:"; printf '  %s\n' "${versions[@]}" | sort -u

@@ -17,6 +17,7 @@ PACKAGES=(
   chromium chromium-driver                      # station web page test (headless, WebDriver)
   tshark                                        # monitoring test: RTPS dissector lists topics/types
   cyclonedds-dev cyclonedds-tools               # monitoring test: another vendor's reader, same IDL
+  libsystemd-dev                                # sd_notify: Type=notify units with WatchdogSec
 )
 
 missing=()

@@ -11,6 +11,7 @@
 
 #include "bus/bus_clock.hpp"
 #include "bus/topics.hpp"
+#include "bus/watchdog.hpp"
 #include "cli/cli.hpp"
 #include "config/process_config.hpp"
 
@@ -145,15 +146,18 @@ void HealthReporter::publish_now(time::Nanos now) {
 void run_periodic(time::Clock& clock, time::Nanos period, const std::atomic<bool>& stop,
                   const std::function<void(time::Nanos)>& step) {
   // Before the first bus clock sample now() is negative: wait for time to start.
+  Watchdog watchdog;  // READY=1 at the first step, WATCHDOG=1 from this loop (systemd units)
   if (!clock.wait_until(0, stop)) return;
   time::Nanos next = clock.now();
   while (!stop.load()) {
-    if (!clock.wait_until(next, stop)) return;
+    if (!clock.wait_until(next, stop)) break;
     const time::Nanos now = clock.now();
     step(now);
+    watchdog.step();
     next += period;
     if (now - next > period) next = now + period;
   }
+  watchdog.stopping();
 }
 
 const std::string& config_dir() {

@@ -71,7 +71,8 @@ class HealthReporter {
   std::uint64_t steps_ = 0;
 };
 
-/// Calls `step(now)` every `period` of clock time until stop; returns when stopped.
+/// Calls `step(now)` every `period` of clock time until stop; returns when stopped. Tells systemd
+/// READY=1 at the first step and feeds its watchdog from this loop (bus/watchdog.hpp).
 /// If the clock jumps ahead by more than a period (a stalled process, a paused simulation) the
 /// schedule restarts from now instead of running a burst of catch-up steps.
 void run_periodic(time::Clock& clock, time::Nanos period, const std::atomic<bool>& stop,

@@ -1,6 +1,6 @@
-// The comparison's aim as a test: on the 1.0 m circle at 0.1 m/s (Fig. 16), trackpilot's maximum error
-// well under the paper's 0.1 m, and its RMS error at least 2x lower than the paper's controller and
-// than every baseline, all in the same in-process plant (sim/bench).
+// The comparison's aim as a test: on the 1.0 m circle at 0.1 m/s (Fig. 16), trackpilot's maximum
+// error well under the paper's 0.1 m, and its RMS error at least 2x lower than the paper's
+// controller and than every baseline, all in the same in-process plant (sim/bench).
 //
 // Measured (nominal plant, sensor seed 7 of deploy/config/sim.yaml; tp-compare), RMS / max
 // cross-track error [m], with trackpilot's fillet corners and curvature feed-forward (guidance.

@@ -88,7 +88,10 @@ void FusionConfig::declare(tp::params::Registry& r) {
   ekf.declare(r, "fusion.");
   r.add("fusion.rate_hz", &rate_hz, "Hz", 1, 1000, "state publication rate")
       .add("fusion.fix_warn_s", &fix_warn_s, "s", 0.1, 3600,
-           "warn when no fix was accepted for this long");
+           "warn when no fix was accepted for this long")
+      .add("fusion.valid_after_fixes", &valid_after_fixes, "-", 1, 1000,
+           "after navigation was invalid (start, fix outage) it is valid again only after this "
+           "many consecutive accepted fixes");
 }
 
 void FusionConfig::validate() const {

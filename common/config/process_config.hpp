@@ -71,6 +71,7 @@ struct FusionConfig {
   tp::estimation::EkfParams ekf;
   double rate_hz = 50.0;
   double fix_warn_s = 5.0;
+  int valid_after_fixes = 10;  ///< NavState.valid again only after this many fixes in a row
 
   void declare(tp::params::Registry& r);
   void validate() const;

@@ -10,6 +10,7 @@
 #include "bus/service.hpp"
 #include "bus/topics.hpp"
 #include "config/process_config.hpp"
+#include "estimation/nav_validity.hpp"
 #include "estimation/track_ekf.hpp"
 #include "safety/input_check.hpp"
 
@@ -23,6 +24,7 @@ class FusionNode {
       : ctx_(ctx),
         p_(p),
         ekf_(p.vehicle, p.ekf),
+        validity_(p.valid_after_fixes),
         health_(ctx.bus, ctx.service),
         gate_(monitor_, ctx.bus.vehicle_id()) {
     auto& b = ctx.bus;
@@ -101,6 +103,10 @@ class FusionNode {
         std::copy(f->cov().begin(), f->cov().end(), cov.begin());
         const auto r = ekf_.on_fix(f->hdr().stamp_ns(), f->pose().x_m(), f->pose().y_m(),
                                    f->pose().yaw_rad(), cov);
+        using tp::estimation::FixStatus;
+        if (r.status == FixStatus::Reinitialised) validity_.on_fix(false);  // a jump: count anew
+        validity_.on_fix(r.status == FixStatus::Accepted || r.status == FixStatus::Initialised ||
+                         r.status == FixStatus::Reinitialised);
         if (r.status == tp::estimation::FixStatus::RejectedGate ||
             r.status == tp::estimation::FixStatus::RejectedInvalid ||
             r.status == tp::estimation::FixStatus::RejectedStale) {
@@ -128,10 +134,15 @@ class FusionNode {
       for (int c = 0; c < 3; ++c) n.cov()[r * 3 + c] = e.covariance[r * 6 + c];
     }
     n.since_fix_s(e.time_since_fix_s);
-    n.valid(e.valid);
+    const bool valid = validity_.update(e.valid);
+    n.valid(valid);
     nav_w_->publish(n, now);
     if (!e.valid) {
       health_.set(tp::msg::HEALTH_ERROR, "estimate invalid: no fix for too long");
+    } else if (!valid) {
+      health_.set(tp::msg::HEALTH_WARN,
+                  "navigation not yet valid: " + std::to_string(validity_.accepted_run()) + " of " +
+                      std::to_string(validity_.required()) + " consecutive fixes accepted");
     } else if (e.time_since_fix_s > p_.fix_warn_s) {
       health_.set(tp::msg::HEALTH_WARN, "no pose fix accepted for " +
                                             std::to_string(static_cast<int>(e.time_since_fix_s)) +
@@ -149,6 +160,7 @@ class FusionNode {
   tp::bus::ServiceContext& ctx_;
   FusionServiceParams p_;
   tp::estimation::TrackEkf ekf_;
+  tp::estimation::NavValidity validity_;
   tp::bus::HealthReporter health_;
   std::unique_ptr<tp::bus::Reader<tp::msg::TrackOdometry>> odo_r_;
   std::unique_ptr<tp::bus::Reader<tp::msg::YawRate>> gyro_r_;

@@ -7,3 +7,6 @@ tp_add_gtest(NAME test_estimation_ekf LABEL unit
 tp_add_gtest(NAME test_estimation_sim LABEL unit
   SOURCES test_track_ekf_sim.cpp
   LIBS tp_estimation)
+tp_add_gtest(NAME test_nav_validity LABEL unit
+  SOURCES test_nav_validity.cpp
+  LIBS tp_estimation)

@@ -18,6 +18,8 @@ PACKAGES=(
   tshark                                        # monitoring test: RTPS dissector lists topics/types
   cyclonedds-dev cyclonedds-tools               # monitoring test: another vendor's reader, same IDL
   libsystemd-dev                                # sd_notify: Type=notify units with WatchdogSec
+  libnetfilter-queue-dev iptables              # fault tests: NFQUEUE delay tool and its rules
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev  # fuzz targets (libFuzzer, ASan + UBSan)
 )
 
 missing=()

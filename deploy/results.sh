@@ -78,6 +78,8 @@ else
   echo "results: --quick: real-time benchmarks skipped"
 fi
 
+# Kept from the last long runs (fault-repeat.sh, fuzz.sh, bench_soak): not regenerated here.
+if [ -d "$top/results/failsafes" ]; then cp -r "$top/results/failsafes" "$out/"; fi
 python3 "$top/deploy/results_page.py" "$out" "$(( $(date +%s) - t0 ))"
 rm -rf "$top/results"
 mv "$out" "$top/results"

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and runs every test: unit, simulation-in-the-loop (sil) and
-# system (all processes over Fast DDS against the plant). Pass ctest options through, e.g.
+# Installs what is missing, builds, and runs every test: unit, simulation-in-the-loop (sil),
+# system (all processes over Fast DDS against the plant), fault (fault injection at 1x real time,
+# needs root for network namespaces and clock steps), fuzz (30 s per libFuzzer target) and the
+# benchmarks' smoke tests. Pass ctest options through, e.g.
 #   deploy/run-tests.sh -L unit
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -11,6 +11,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/statistics/topic_names.hpp>
 
+#include <algorithm>
 #include <mutex>
 #include <sstream>
 
@@ -117,6 +118,28 @@ Bus::Bus(const BusOptions& options) : options_(options) {
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw BusError("cannot create DDS publisher/subscriber");
+}
+
+namespace {
+template <class Qos>
+void set_authority(Qos& q) {
+  q.ownership().kind = dds::EXCLUSIVE_OWNERSHIP_QOS;
+  q.liveliness().kind = dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(authority::kLease_s);
+  // Unused with MANUAL_BY_TOPIC (each write asserts); Fast DDS wants it below the lease.
+  q.liveliness().announcement_period = eprosima::fastrtps::Duration_t(authority::kLease_s / 2);
+}
+}  // namespace
+
+void apply_topic_qos(const std::string& topic_name, dds::DataWriterQos& qos,
+                     int ownership_strength) {
+  if (!authority::owned(topic_name)) return;
+  set_authority(qos);
+  qos.ownership_strength().value = static_cast<std::uint32_t>(std::max(ownership_strength, 0));
+}
+
+void apply_topic_qos(const std::string& topic_name, dds::DataReaderQos& qos) {
+  if (authority::owned(topic_name)) set_authority(qos);
 }
 
 Bus::~Bus() {

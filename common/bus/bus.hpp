@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "bus/topics.hpp"
 #include "bus/types.hpp"
 #include "time/clock.hpp"
 
@@ -84,6 +85,14 @@ class Notifier {
 };
 
 class Bus;
+
+/// The topic's own QoS on top of its class profile: on a topic of `authority::owned`, EXCLUSIVE
+/// ownership with `ownership_strength` and MANUAL_BY_TOPIC liveliness with authority::kLease_s
+/// (topics.hpp); other topics are left as they are. For code that makes DDS endpoints itself
+/// (tp-replay); Bus::writer and Bus::reader apply it already.
+void apply_topic_qos(const std::string& topic_name, dds::DataWriterQos& qos,
+                     int ownership_strength = authority::kDefaultStrength);
+void apply_topic_qos(const std::string& topic_name, dds::DataReaderQos& qos);
 
 /// Counts matched peers and lets a caller wait for them (tests wait on this, never on sleeps).
 class MatchCounter {
@@ -220,17 +229,24 @@ class Bus {
   int domain_id() const { return options_.domain_id; }
   Notifier& notifier() { return notifier_; }
 
+  /// `ownership_strength`: on a topic with one command authority (authority::owned), the
+  /// strongest live writer is the one readers hear; ignored on other topics.
   template <class T>
-  std::unique_ptr<Writer<T>> writer(const std::string& topic_name, const std::string& qos_class) {
+  std::unique_ptr<Writer<T>> writer(const std::string& topic_name, const std::string& qos_class,
+                                    int ownership_strength = authority::kDefaultStrength) {
     auto w = std::make_unique<Writer<T>>();
     w->vehicle_id_ = options_.vehicle_id;
     w->publisher_ = publisher_;
     w->listener_ = std::make_unique<typename Writer<T>::Listener>();
     w->listener_->m = w->matches_;
     dds::Topic* t = topic<T>(topic_name);
-    w->writer_ = publisher_->create_datawriter_with_profile(t, qos_class + std::string(".writer"),
-                                                            w->listener_.get(),
-                                                            dds::StatusMask::publication_matched());
+    dds::DataWriterQos q;
+    if (publisher_->get_datawriter_qos_from_profile(qos_class + ".writer", q) !=
+        ReturnCode_t::RETCODE_OK)
+      throw BusError("no DDS profile " + qos_class + ".writer for " + topic_name);
+    apply_topic_qos(topic_name, q, ownership_strength);
+    w->writer_ = publisher_->create_datawriter(t, q, w->listener_.get(),
+                                               dds::StatusMask::publication_matched());
     if (!w->writer_)
       throw BusError("cannot create writer for " + topic_name + " (profile " + qos_class +
                      ".writer)");
@@ -249,9 +265,14 @@ class Bus {
     r->listener_->notifier = wake ? &notifier_ : nullptr;
     r->listener_->hook = std::move(hook);
     dds::Topic* t = topic<T>(topic_name);
-    r->reader_ = subscriber_->create_datareader_with_profile(
-        t, qos_class + std::string(".reader"), r->listener_.get(),
-        dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
+    dds::DataReaderQos q;
+    if (subscriber_->get_datareader_qos_from_profile(qos_class + ".reader", q) !=
+        ReturnCode_t::RETCODE_OK)
+      throw BusError("no DDS profile " + qos_class + ".reader for " + topic_name);
+    apply_topic_qos(topic_name, q);
+    r->reader_ = subscriber_->create_datareader(t, q, r->listener_.get(),
+                                                dds::StatusMask::data_available()
+                                                    << dds::StatusMask::subscription_matched());
     if (!r->reader_)
       throw BusError("cannot create reader for " + topic_name + " (profile " + qos_class +
                      ".reader)");

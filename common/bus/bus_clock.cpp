@@ -82,6 +82,11 @@ time::Nanos VehicleTime::now(const time::Clock& own) const {
   return stamp_ + time::from_seconds(wall_s * own.real_time_factor());
 }
 
+time::Nanos VehicleTime::last_heard() const {
+  std::lock_guard<std::mutex> lk(m_);
+  return std::max<time::Nanos>(stamp_, 0);
+}
+
 std::unique_ptr<time::Clock> make_clock(Bus& bus, const std::string& kind) {
   if (kind == "bus") return std::make_unique<BusClock>(bus);
   if (kind == "system") return std::make_unique<time::SystemClock>();

@@ -65,6 +65,8 @@ class VehicleTime {
   bool known(const time::Clock& own) const;
   /// The vehicle's clock now, estimated; `own` before anything was heard (never negative).
   time::Nanos now(const time::Clock& own) const;
+  /// The newest vehicle stamp heard (0 before any): echoed in MissionCommand.status_stamp_ns.
+  time::Nanos last_heard() const;
 
  private:
   mutable std::mutex m_;

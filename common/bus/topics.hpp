@@ -1,6 +1,8 @@
 // Topic names and the QoS profile (deploy/dds/*.xml) each topic class uses: one place for both.
 #pragma once
 
+#include <string_view>
+
 namespace tp::bus {
 
 namespace topic {
@@ -34,6 +36,30 @@ inline constexpr const char* kDiagnostics = "diagnostics";  // reliable, transie
 inline constexpr const char* kClock = "clock";              // best effort, keep last 1
 inline constexpr const char* kFrames = "frames";            // best effort, keep last 2 (large)
 }  // namespace qos
+
+/// Command authority. The listed topics have one writer in charge at a time: every endpoint on
+/// them uses EXCLUSIVE ownership (set by the bus on top of the topic's QoS class, on every reader
+/// and writer alike, because a SHARED endpoint does not match an EXCLUSIVE one), so a reader sees
+/// only the strongest live writer of each instance. A writer is live while it writes: liveliness
+/// is MANUAL_BY_TOPIC, asserted by each sample, with kLease_s. When the owner dies or its loop
+/// stalls, its lease runs out, the reader drops it as owner and the next sample of the next
+/// strongest writer takes over (a standby controller: README, "Standby controller"). Not
+/// AUTOMATIC liveliness: the participant's own thread asserts that, so a controller whose loop
+/// hung would keep the tracks.
+namespace authority {
+/// Lease [s, wall clock] of every writer of an owned topic. The handover after the owner dies
+/// takes this plus up to one period of the standby (0.05 s at 20 Hz), and must stay below
+/// motor_io's command timeout (motor_io.command_timeout_s), or the gap stops and latches the
+/// tracks. 0.15 s: 3 periods of control at 20 Hz (tp-control requires 3 commands a lease, so a
+/// healthy primary keeps the tracks between two of its commands).
+inline constexpr double kLease_s = 0.15;
+/// Strength of writers that set none (replay, tools): below any controller
+/// (control.ownership_strength >= 1).
+inline constexpr int kDefaultStrength = 0;
+inline constexpr bool owned(std::string_view topic_name) {
+  return topic_name == topic::kTrackSpeedCommand;
+}
+}  // namespace authority
 
 /// The participant profile services are created from.
 inline constexpr const char* kParticipantProfile = "trackpilot";

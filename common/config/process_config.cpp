@@ -36,7 +36,10 @@ void ControlConfig::declare(tp::params::Registry& r) {
       .add("control.nav_timeout_s", &nav_timeout_s, "s", 0.01, 10,
            "navigation older than this stops the tracks")
       .add("control.reference_timeout_s", &reference_timeout_s, "s", 0.01, 10,
-           "a guidance reference older than this stops the tracks");
+           "a guidance reference older than this stops the tracks")
+      .add("control.ownership_strength", &ownership_strength, "-", 1, 1000000,
+           "command authority: motor_io follows the strongest live controller (a standby "
+           "runs with a lower value)");
 }
 
 void ControlConfig::validate(const std::string& base_dir) {
@@ -104,6 +107,9 @@ void MotorIoConfig::declare(tp::params::Registry& r) {
   rules.declare(r, "motor_io.");
   region.declare(r, "region.");
   r.add("motor_io.rate_hz", &rate_hz, "Hz", 10, 1000, "drive loop rate")
+      .add("motor_io.region_lookahead_s", &region_lookahead_s, "s", 0, 10,
+           "the geofence stop is judged on the fused pose this far ahead at the present speed "
+           "(the tracks stop before the vehicle reaches region + margin)")
       .add("motor_io.region_margin_m", &region_margin_m, "m", 0, 100,
            "the fused pose this far outside the operating region stops and latches the tracks")
       .add("motor_io.driver", &driver, "motor driver backend", {"sim"});
@@ -114,6 +120,7 @@ tp::drive::Fence MotorIoConfig::fence() const {
   f.enabled = true;
   f.region = region;
   f.margin_m = region_margin_m;
+  f.lookahead_s = region_lookahead_s;
   return f;
 }
 

@@ -34,7 +34,10 @@ struct ControlConfig {
   std::string slip_curve_file = "slip_curve_plant.yaml";
   double rate_hz = 20.0;
   double nav_timeout_s = 0.5;
-  double reference_timeout_s = 0.5;
+  double reference_timeout_s = 0.25;  // 5 guidance periods: a dead guidance stops the tracks
+  /// Ownership strength of this controller's TrackSpeedCommand writer: motor_io follows the
+  /// strongest live controller, so a standby runs beside the primary with a lower value.
+  int ownership_strength = 10;
 
   void declare(tp::params::Registry& r);
   /// Applies the preset (refusing gains also set one by one), loads the slip curve (relative to
@@ -82,6 +85,7 @@ struct MotorIoConfig {
   tp::drive::MotorIoRules rules;
   tp::guidance::OperatingRegion region;  ///< "region." (shared with guidance and the station)
   double region_margin_m = 0.3;          ///< the pose beyond region + this stops the tracks [m]
+  double region_lookahead_s = 0.5;       ///< ... judged on the pose this far ahead [s]
   double rate_hz = 100.0;
   std::string driver = "sim";
 

@@ -18,10 +18,13 @@
 namespace tp::drive {
 
 struct DriveLimits {
-  double max_speed_rad_s = 10.0;    ///< |sprocket speed| limit [rad/s]
-  double max_accel_rad_s2 = 20.0;   ///< sprocket acceleration limit in normal running [rad/s^2]
-  double command_timeout_s = 0.5;   ///< a command older than this is stale [s]
-  double stop_decel_rad_s2 = 10.0;  ///< deceleration of a failsafe/disarm stop [rad/s^2]
+  double max_speed_rad_s = 10.0;   ///< |sprocket speed| limit [rad/s]
+  double max_accel_rad_s2 = 20.0;  ///< sprocket acceleration limit in normal running [rad/s^2]
+  /// A command older than this is stale [s]: 5 periods of a 20 Hz controller, so with the stop
+  /// ramp the tracks are commanded to 0 within 0.5 s of a dead controller's last set-point.
+  double command_timeout_s = 0.25;
+  /// Deceleration of a failsafe/disarm stop [rad/s^2]: 2 rad/s (0.1 m/s) to 0 in 0.1 s.
+  double stop_decel_rad_s2 = 20.0;
 
   void declare(tp::params::Registry& r, const std::string& prefix = "drive.");
   /// Throws tp::params::ParamError naming a non-positive or non-finite limit.

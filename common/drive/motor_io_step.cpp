@@ -72,9 +72,14 @@ CommandVerdict MotorIoStep::on_command(double left_rad_s, double right_rad_s, bo
   return gate_.on_command(active ? left_rad_s : 0.0, active ? right_rad_s : 0.0, stamp_s);
 }
 
-void MotorIoStep::on_pose(double x_m, double y_m, bool valid, double stamp_s) {
+void MotorIoStep::on_pose(double x_m, double y_m, bool valid, double stamp_s, double yaw_rad,
+                          double speed_m_s) {
   pose_x_ = x_m;
   pose_y_ = y_m;
+  // Non-finite yaw or speed leave the look-ahead pose non-finite: outside, so a stop.
+  const double ahead_m = speed_m_s * fence_.lookahead_s;
+  ahead_x_ = x_m + ahead_m * std::cos(yaw_rad);
+  ahead_y_ = y_m + ahead_m * std::sin(yaw_rad);
   pose_valid_ = valid && std::isfinite(x_m) && std::isfinite(y_m);
   pose_stamp_s_ = stamp_s;
   has_pose_ = true;
@@ -117,9 +122,11 @@ MotorIoOutput MotorIoStep::step(double now_s, double dt_s) {
       latch(StopCause::CommandStale, "track speed commands stale: " + gate_.last_output().reason);
     } else if (fence_.enabled && has_pose_ && pose_valid_ &&
                now_s - pose_stamp_s_ <= rules_.nav_timeout_s * k &&
-               !fence_.inside(pose_x_, pose_y_)) {
-      std::snprintf(buf, sizeof buf, "pose (%.2f, %.2f) m outside the operating region + %.2f m",
-                    pose_x_, pose_y_, fence_.margin_m);
+               (!fence_.inside(pose_x_, pose_y_) || !fence_.inside(ahead_x_, ahead_y_))) {
+      std::snprintf(buf, sizeof buf,
+                    "pose (%.2f, %.2f) m, (%.2f, %.2f) m %.1f s ahead, outside the operating "
+                    "region + %.2f m",
+                    pose_x_, pose_y_, ahead_x_, ahead_y_, fence_.lookahead_s, fence_.margin_m);
       latch(StopCause::Geofence, buf);
     } else if (fence_.enabled && phase_ == MissionPhase::Running &&
                (!has_pose_ || !pose_valid_ || now_s - pose_stamp_s_ > rules_.nav_timeout_s * k)) {

@@ -61,6 +61,10 @@ struct Fence {
   bool enabled = false;
   tp::guidance::OperatingRegion region;
   double margin_m = 0.2;
+  /// The stop is judged on the pose this far ahead at the present speed [s], so the tracks are
+  /// stopped before the vehicle, not its estimate, reaches region + margin (stop ramp, loop and
+  /// navigation latency).
+  double lookahead_s = 0.5;
   /// Non-finite coordinates are outside (OperatingRegion::contains).
   bool inside(double x_m, double y_m) const {
     return !enabled || region.contains(x_m, y_m, margin_m);
@@ -87,7 +91,9 @@ class MotorIoStep {
   /// A track-speed command. Returns the gate's verdict (rejected while not armed).
   CommandVerdict on_command(double left_rad_s, double right_rad_s, bool active, double stamp_s);
   /// The fused pose for the geofence (valid: NavState.valid).
-  void on_pose(double x_m, double y_m, bool valid, double stamp_s);
+  /// `yaw_rad` and `speed_m_s` (forward positive) place the look-ahead pose of the fence.
+  void on_pose(double x_m, double y_m, bool valid, double stamp_s, double yaw_rad = 0,
+               double speed_m_s = 0);
   /// Drive feedback arrived at `now_s`; `fault` empty when healthy.
   void on_feedback(double now_s, const std::string& fault);
 
@@ -133,6 +139,7 @@ class MotorIoStep {
   // Pose and feedback.
   bool has_pose_ = false, pose_valid_ = false;
   double pose_x_ = 0, pose_y_ = 0, pose_stamp_s_ = 0;
+  double ahead_x_ = 0, ahead_y_ = 0;  // the pose fence_.lookahead_s ahead
   bool has_feedback_ = false;
   double feedback_s_ = 0;
   std::string fault_;

@@ -45,9 +45,9 @@ void EkfParams::declare(tp::params::Registry& r, const std::string& p) {
       .add(p + "max_gyro_rate_rad_s", &max_gyro_rate_rad_s, "rad/s", 0.1, 100.0,
            "gyro rates above this are rejected")
       .add(p + "fix_timeout_s", &fix_timeout_s, "s", 0.0, 3600.0,
-           "time without fixes after which validity depends on the position std")
+           "time without fixes after which the estimate is invalid (dead reckoning limit)")
       .add(p + "valid_max_position_std_m", &valid_max_position_std_m, "m", 1e-3, 1e4,
-           "position std beyond which a fix-starved estimate is invalid")
+           "position std beyond which the estimate is invalid")
       .add(p + "max_position_std_m", &max_position_std_m, "m", 1.0, 1e6,
            "cap on the position standard deviation");
 }

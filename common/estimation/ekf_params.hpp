@@ -51,8 +51,9 @@ struct EkfParams {
   double max_track_speed_rad_s = 200.0;  ///< larger sprocket speeds are rejected as invalid
   double max_gyro_rate_rad_s = 10.0;     ///< larger gyro rates are rejected as invalid
   // --- validity -----------------------------------------------------------------------------
-  /// The estimate becomes invalid when no fix was accepted for fix_timeout_s AND the position
-  /// standard deviation (largest axis) exceeds valid_max_position_std_m.
+  /// The estimate becomes invalid when no fix was accepted for fix_timeout_s OR the position
+  /// standard deviation (largest axis) exceeds valid_max_position_std_m: dead reckoning on the
+  /// tracks and gyro is trusted for fix_timeout_s at most (then guidance holds the vehicle).
   double fix_timeout_s = 5.0;
   double valid_max_position_std_m = 0.5;
   /// Position standard deviation is capped here so the covariance stays finite forever [m].

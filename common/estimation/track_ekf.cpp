@@ -222,8 +222,9 @@ NavEstimate TrackEkf::make_estimate(const Filter& f, Nanos stamp) const {
   n.position_std_m = std::sqrt(std::max(0.0, largest));
   n.time_since_fix_s = tp::time::to_seconds(stamp - f.last_fix_stamp);
   n.tracks_age_s = f.have_tracks ? tp::time::to_seconds(stamp - f.tracks_stamp) : 0.0;
+  // Dead reckoning is trusted for at most fix_timeout_s, and only while its uncertainty is small.
   n.valid =
-      n.time_since_fix_s <= p_.fix_timeout_s || n.position_std_m <= p_.valid_max_position_std_m;
+      n.time_since_fix_s <= p_.fix_timeout_s && n.position_std_m <= p_.valid_max_position_std_m;
   return n;
 }
 

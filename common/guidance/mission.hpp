@@ -7,7 +7,7 @@
 // Mission file format (YAML; every key not listed here is an error):
 //
 //   id: lane_change_0p1          # 1..63 printable characters, no spaces
-//   description: "..."           # free text (optional)
+//   description: "..."           # free text, UTF-8 (optional)
 //   law: tangent_los             # or paper_los (optional, default tangent_los)
 //   los_k: 1.0                   # K [-] (required)
 //   vehicle_length_m: 0.9        # L [m] (required); K*L is the look-ahead

@@ -11,6 +11,42 @@
 namespace tp::guidance {
 namespace {
 
+// Index of the first byte of `s` that does not belong to well-formed UTF-8 (RFC 3629: no
+// overlong forms, no surrogates, nothing above U+10FFFF), or npos. yaml-cpp reads such bytes
+// as they are but writes U+FFFD in their place, so a mission that kept them would not read back
+// the same from to_yaml.
+std::size_t invalid_utf8_at(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // allowed range of the second byte
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      n = 1;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      n = 2;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      n = 3;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return i;
+    }
+    if (i + n >= s.size()) return i;  // cut short
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto b = static_cast<unsigned char>(s[i + k]);
+      if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xBF)) return i;
+    }
+    i += n + 1;
+  }
+  return std::string::npos;
+}
+
 class Reader {
  public:
   Reader(std::string source, bool validate) : source_(std::move(source)), validate_(validate) {}
@@ -63,6 +99,10 @@ class Reader {
   std::string text(const YAML::Node& n, const std::string& what) const {
     if (!n.IsScalar()) {
       fail(n, what + " must be a string");
+    }
+    const auto bad = invalid_utf8_at(n.Scalar());
+    if (bad != std::string::npos) {
+      fail(n, what + " is not UTF-8 text (byte " + std::to_string(bad) + ")");
     }
     return n.Scalar();
   }

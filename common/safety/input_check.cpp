@@ -1,6 +1,7 @@
 #include "safety/input_check.hpp"
 
 #include <cstdio>
+#include <iostream>
 
 namespace tp::safety {
 
@@ -39,6 +40,17 @@ void InputMonitor::rejected(const std::string& topic, Reject why, time::Nanos no
                             const std::string& detail) {
   const auto n = ++rejected_[{topic, why}];
   ++total_rejected_;
+  if (why == Reject::Foreign) {
+    // Another vehicle on a shared bus is not a fault of ours: counted, and logged at 1, 10, 100,
+    // ... samples (a bounded log), but not a Health warning.
+    if (++foreign_total_ >= next_foreign_log_) {
+      std::cerr << "ignored " << foreign_total_
+                << " samples of other vehicles so far (newest: " << topic << ", " << detail << ")"
+                << std::endl;
+      next_foreign_log_ *= 10;
+    }
+    return;
+  }
   last_line_ = "rejected " + topic + ": " + (detail.empty() ? to_string(why) : detail) + " (" +
                std::to_string(n) + " so far)";
   last_at_ = now;

@@ -57,8 +57,11 @@ class InputMonitor {
   std::uint64_t accepted_count(const std::string& topic) const;
   std::uint64_t rejected_count(const std::string& topic, Reject why) const;
   std::uint64_t rejected_total() const { return total_rejected_; }
+  /// Samples of other vehicles (Reject::Foreign): counted, never a Health warning.
+  std::uint64_t foreign_total() const { return foreign_total_; }
 
-  /// The newest rejection if it happened within `window_s` before `now`, as one line for Health:
+  /// The newest rejection (other than of another vehicle's sample) if it happened within
+  /// `window_s` before `now`, as one line for Health:
   /// "rejected tp/nav/pose_fix: stamped 86400.0 s in the future (3 so far)".
   std::optional<std::string> recent(time::Nanos now, double window_s = 2.0) const;
 
@@ -66,6 +69,7 @@ class InputMonitor {
   std::map<std::string, std::uint64_t> accepted_;
   std::map<std::pair<std::string, Reject>, std::uint64_t> rejected_;
   std::uint64_t total_rejected_ = 0;
+  std::uint64_t foreign_total_ = 0, next_foreign_log_ = 1;
   std::string last_line_;
   time::Nanos last_at_ = 0;
   bool any_ = false;

@@ -23,7 +23,7 @@ top="$(cd "$here/../.." && pwd)"
 host="${1:-}"
 case "$host" in
   vehicle) units=(trackpilot-motor-io trackpilot-fusion trackpilot-guidance trackpilot-control
-                  trackpilot-plant)
+                  trackpilot-control-standby trackpilot-plant)
            programs=(tp-motor-io tp-fusion tp-guidance tp-control tp-plant tp-station)
            defaults=(10.77.0.1 10.77.0.2) ;;
   surface) units=(trackpilot-station)

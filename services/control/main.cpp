@@ -1,7 +1,11 @@
 // tp-control: the paper's track-speed controller (Eq. 12-25) between guidance and motor I/O.
 // Each step: take the newest navigation state and guidance reference, check both are fresh and
 // active, run the controller, publish the sprocket speed command and health.
+// Command authority: the command writer has control.ownership_strength, and motor_io follows the
+// strongest live controller (bus/topics.hpp, authority), so a standby tp-control with a lower
+// strength can run beside this one and takes over when it dies or its loop stalls.
 #include <cmath>
+#include <sstream>
 
 #include "bus/service.hpp"
 #include "bus/topics.hpp"
@@ -24,8 +28,8 @@ class ControlNode {
         ctx.bus.reader<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState, false);
     ref_r_ = ctx.bus.reader<tp::msg::GuidanceReference>(tp::bus::topic::kGuidanceReference,
                                                         tp::bus::qos::kState, false);
-    cmd_w_ = ctx.bus.writer<tp::msg::TrackSpeedCommand>(tp::bus::topic::kTrackSpeedCommand,
-                                                        tp::bus::qos::kCommands);
+    cmd_w_ = ctx.bus.writer<tp::msg::TrackSpeedCommand>(
+        tp::bus::topic::kTrackSpeedCommand, tp::bus::qos::kCommands, p.ownership_strength);
   }
 
   void run() {
@@ -129,10 +133,18 @@ int main(int argc, char** argv) {
   ControlServiceParams p;
   tp::params::Registry reg;
   p.declare(reg);
-  tp::bus::ServiceSpec spec{"control",
-                            "trackpilot track-speed controller (Eq. 12-25)",
-                            [&] { p.validate(tp::bus::config_dir()); },
-                            {}};
+  auto validate = [&] {
+    p.validate(tp::bus::config_dir());
+    // Each command asserts the writer's liveliness: with fewer than 3 a lease, a healthy primary
+    // would lose the tracks to a standby between two of its commands.
+    constexpr double kLease_s = tp::bus::authority::kLease_s;
+    std::ostringstream why;
+    why << "control.rate_hz: at least " << 3.0 / kLease_s
+        << " Hz, 3 commands per command-authority lease of " << kLease_s << " s";
+    tp::params::require(p.rate_hz * kLease_s >= 3.0 - 1e-9, why.str());
+  };
+  tp::bus::ServiceSpec spec{
+      "control", "trackpilot track-speed controller (Eq. 12-25)", validate, {}};
   return tp::bus::run_service(argc, argv, spec, reg, [&](tp::bus::ServiceContext& ctx) {
     ControlNode node(ctx, p);
     node.run();

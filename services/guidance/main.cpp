@@ -98,6 +98,18 @@ class GuidanceNode {
     return tp::bus::stamp_policy(ctx_.clock, p_.command_expiry_s).max_age_s;
   }
 
+  /// A fresh operator command or heartbeat: the link is as old as the newest PathStatus of ours
+  /// the station had heard when it issued it (its echo), so a tether that only carries the
+  /// station's traffic to us still ages out. An echo from our future is forged and ignored.
+  void contact(const tp::msg::MissionCommand& c, tp::time::Nanos now) {
+    const auto echo = static_cast<tp::time::Nanos>(c.status_stamp_ns());
+    if (echo <= 0 || echo <= last_echo_ ||
+        echo > now + tp::time::from_seconds(ctx_.clock.future_tolerance_s()))
+      return;
+    last_echo_ = echo;
+    link_age_.taken(now, echo);
+  }
+
   tp::safety::StampPolicy policy(double max_age_s) const {
     return tp::bus::stamp_policy(ctx_.clock, max_age_s);
   }
@@ -161,7 +173,7 @@ class GuidanceNode {
                                      c.hdr().stamp_ns(), now, policy(p_.command_expiry_s));
       if (c.vehicle_id().to_string() != ctx_.bus.vehicle_id()) continue;
       if (c.command() == tp::msg::CMD_HEARTBEAT) {
-        if (fresh) link_age_.taken(now, now);
+        if (fresh) contact(c, now);
         continue;
       }
       last_command_id_ = c.command_id();
@@ -178,7 +190,7 @@ class GuidanceNode {
         answer(false, std::string(tp::guidance::to_string(*cmd)) + ": for mission '" +
                           c.mission_id().to_string() + "' but '" + loaded->id + "' is loaded");
       } else {
-        link_age_.taken(now, now);
+        contact(c, now);
         const auto r = exec_.command(*cmd, nav_ok(now));
         answer(r.accepted, r.accepted ? "" : r.reason);
       }
@@ -262,6 +274,7 @@ class GuidanceNode {
   std::unique_ptr<tp::bus::Writer<tp::msg::GuidanceReference>> ref_w_;
   std::unique_ptr<tp::bus::Writer<tp::msg::PathStatus>> status_w_;
   std::optional<tp::msg::NavState> nav_;
+  tp::time::Nanos last_echo_ = 0;  // newest PathStatus stamp a station echoed back
   tp::bus::SampleAge nav_age_, link_age_, odo_age_;  // timeouts that hold at any sim speed
   static constexpr double kDriveLatchGrace_s = 0.5;
   bool drive_latched_ = false, was_running_ = false;

@@ -45,6 +45,8 @@ class MotorIoNode {
       throw std::runtime_error("the " + driver_.name() + " driver has no command timeout");
     }
     auto& b = ctx.bus;
+    // One command authority: the bus makes this reader EXCLUSIVE (bus/topics.hpp, authority), so
+    // only the strongest live controller's commands arrive; a standby's only after it took over.
     cmd_r_ = b.reader<tp::msg::TrackSpeedCommand>(tp::bus::topic::kTrackSpeedCommand,
                                                   tp::bus::qos::kCommands, false);
     status_r_ =
@@ -91,12 +93,13 @@ class MotorIoNode {
       if (!gate_.check(topic::kNavState, n.vehicle_id().to_string(), n.hdr().stamp_ns(), now,
                        policy(p_.rules.nav_timeout_s)))
         continue;
-      if (!tp::safety::all_finite({n.pose().x_m(), n.pose().y_m()})) {
-        gate_.reject(topic::kNavState, Reject::NonFinite, now, "non-finite pose");
+      if (!tp::safety::all_finite(
+              {n.pose().x_m(), n.pose().y_m(), n.pose().yaw_rad(), n.speed_m_s()})) {
+        gate_.reject(topic::kNavState, Reject::NonFinite, now, "non-finite pose or speed");
         continue;
       }
       core_.on_pose(n.pose().x_m(), n.pose().y_m(), n.valid(),
-                    tp::time::to_seconds(n.hdr().stamp_ns()));
+                    tp::time::to_seconds(n.hdr().stamp_ns()), n.pose().yaw_rad(), n.speed_m_s());
     }
     for (const auto& c : cmd_r_->take()) {
       if (!gate_.check(topic::kTrackSpeedCommand, c.vehicle_id().to_string(), c.hdr().stamp_ns(),
@@ -165,8 +168,7 @@ class MotorIoNode {
     } else if (driver_.rejected() + gyro_.rejected() > reported_hw_rejects_) {
       reported_hw_rejects_ = driver_.rejected() + gyro_.rejected();
       health_.set(tp::msg::HEALTH_WARN, "rejected " + std::to_string(reported_hw_rejects_) +
-                                            " drive feedback / gyro samples (other vehicle or "
-                                            "non-finite)");
+                                            " drive feedback / gyro samples (non-finite)");
     } else {
       health_.set(tp::msg::HEALTH_OK, "");
     }

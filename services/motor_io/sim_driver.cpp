@@ -22,8 +22,12 @@ void SimDriver::command(double left_rad_s, double right_rad_s, bool enable) {
 std::vector<tp::drive::Feedback> SimDriver::read() {
   std::vector<tp::drive::Feedback> out;
   for (const auto& f : feedback_r_->take()) {
-    if (f.vehicle_id().to_string() != vehicle_id_ || !std::isfinite(f.left_rad_s()) ||
-        !std::isfinite(f.right_rad_s()) || f.counts_per_rev() == 0) {
+    if (f.vehicle_id().to_string() != vehicle_id_) {
+      ++foreign_;
+      continue;
+    }
+    if (!std::isfinite(f.left_rad_s()) || !std::isfinite(f.right_rad_s()) ||
+        f.counts_per_rev() == 0) {
       ++rejected_;
       continue;
     }
@@ -47,7 +51,11 @@ SimGyro::SimGyro(bus::Bus& bus)
 std::vector<std::pair<time::Nanos, double>> SimGyro::read() {
   std::vector<std::pair<time::Nanos, double>> out;
   for (const auto& g : r_->take()) {
-    if (g.vehicle_id().to_string() != vehicle_id_ || !std::isfinite(g.rate_rad_s())) {
+    if (g.vehicle_id().to_string() != vehicle_id_) {
+      ++foreign_;
+      continue;
+    }
+    if (!std::isfinite(g.rate_rad_s())) {
       ++rejected_;
       continue;
     }

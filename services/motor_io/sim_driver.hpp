@@ -22,8 +22,10 @@ class SimDriver final : public tp::drive::MotorDriver {
   std::vector<tp::drive::Feedback> read() override;
   std::string name() const override { return "sim"; }
   std::uint32_t counts_per_rev() const override { return counts_per_rev_; }
-  /// Feedback samples rejected (another vehicle's, non-finite) since the start.
+  /// Feedback samples rejected (non-finite, no encoder resolution) since the start.
   std::uint64_t rejected() const { return rejected_; }
+  /// Another vehicle's feedback samples, ignored.
+  std::uint64_t foreign() const { return foreign_; }
 
  private:
   const time::Clock& clock_;
@@ -31,21 +33,23 @@ class SimDriver final : public tp::drive::MotorDriver {
   std::unique_ptr<bus::Reader<msg::DriveFeedback>> feedback_r_;
   std::uint32_t counts_per_rev_ = 0;
   std::string vehicle_id_;
-  std::uint64_t rejected_ = 0;
+  std::uint64_t rejected_ = 0, foreign_ = 0;
 };
 
 /// A rate gyro: the samples that arrived since the last call (stamp, rate).
 class SimGyro {
  public:
   explicit SimGyro(bus::Bus& bus);
-  /// Another vehicle's samples and non-finite rates are dropped and counted (rejected()).
+  /// Another vehicle's samples (foreign()) and non-finite rates (rejected()) are dropped and
+  /// counted.
   std::vector<std::pair<time::Nanos, double>> read();
   std::uint64_t rejected() const { return rejected_; }
+  std::uint64_t foreign() const { return foreign_; }
 
  private:
   std::unique_ptr<bus::Reader<msg::GyroSample>> r_;
   std::string vehicle_id_;
-  std::uint64_t rejected_ = 0;
+  std::uint64_t rejected_ = 0, foreign_ = 0;
 };
 
 }  // namespace tp::motor_io

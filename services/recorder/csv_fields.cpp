@@ -153,6 +153,7 @@ void visit(S& s, const msg::MissionCommand& m) {
   s("mission_id", m.mission_id());
   s("command", m.command());
   s("command_id", m.command_id());
+  s("status_stamp_ns", m.status_stamp_ns());
 }
 template <class S>
 void visit(S& s, const msg::GuidanceReference& m) {

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bus/bus.hpp"
 #include "bus/topics.hpp"
 #include "recorder/codec.hpp"
 #include "recorder/topic_table.hpp"
@@ -120,8 +121,15 @@ class TypedRepublisher final : public Replayer::Republisher {
     }
     if (!dds_topic_) throw std::runtime_error("cannot create topic " + t.name);
     listener_.owner = this;
-    writer_ = pub->create_datawriter_with_profile(dds_topic_, t.qos_class + ".writer", &listener_,
-                                                  dds::StatusMask::publication_matched());
+    // The topic's own QoS too (a command authority topic is EXCLUSIVE, or nothing would match
+    // it), with the lowest strength: a replay never outranks a live controller.
+    dds::DataWriterQos q;
+    if (pub->get_datawriter_qos_from_profile(t.qos_class + ".writer", q) !=
+        ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("no DDS profile " + t.qos_class + ".writer for " + t.name);
+    bus::apply_topic_qos(t.name, q);
+    writer_ =
+        pub->create_datawriter(dds_topic_, q, &listener_, dds::StatusMask::publication_matched());
     if (!writer_)
       throw std::runtime_error("cannot create writer for " + t.name + " (profile " + t.qos_class +
                                ".writer)");

@@ -22,6 +22,11 @@ void StationParams::declare(tp::params::Registry& r, const std::string& p) {
            "give up after this x (path length / mean speed) + 60 s of bus time")
       .add(p + "discovery_timeout_s", &discovery_timeout_s, "s", 1, 600,
            "wall time to wait for guidance to appear")
+      .add(p + "degraded_cross_track_m", &degraded_cross_track_m, "m", 0.001, 100,
+           "run: a completed mission with a larger max cross-track is reported degraded")
+      .add(p + "degraded_nav_error_m", &degraded_nav_error_m, "m", 0.001, 100,
+           "run: a completed mission with a larger max navigation error (vs truth) is reported "
+           "degraded")
       .add(p + "link_timeout_s", &link_timeout_s, "s", 0.2, 600,
            "wall time without PathStatus after which the link counts as lost")
       .add(p + "link_wait_s", &link_wait_s, "s", 1, 86400,
@@ -243,6 +248,7 @@ std::uint32_t Station::Impl::send(std::uint8_t command, const std::string& missi
   const std::uint32_t id =
       command == msg::CMD_HEARTBEAT ? 0 : (resend_id ? resend_id : next_command_id++);
   c.command_id(id);
+  c.status_stamp_ns(static_cast<std::uint64_t>(vehicle_time.last_heard()));
   // Stamped with the issue time on the vehicle's clock: guidance and motor_io expire it.
   cmd_w->publish(c, vehicle_time.now(ctx.clock));
   return id;
@@ -258,7 +264,56 @@ bool Station::Impl::wait_guidance() {
   return true;
 }
 
+std::vector<std::string> Station::Impl::missing_vehicle_endpoints() {
+  poll_health();
+  std::vector<std::string> out;
+  if (const int n = cmd_w->matched(); n < 2)
+    out.push_back("MissionCommand readers " + std::to_string(n) + " of 2 (guidance, motor_io)");
+  if (mission_w->matched() < 1) out.push_back("Mission reader (guidance)");
+  if (status_r->matched() < 1) out.push_back("PathStatus writer (guidance)");
+  if (nav_r->matched() < 1) out.push_back("NavState writer (fusion)");
+  if (drive_r->matched() < 1) out.push_back("TrackOdometry writer (motor_io)");
+  std::string silent;
+  for (const char* s : {"motor_io", "fusion", "guidance", "control"})
+    if (!health.count(s)) silent += std::string(silent.empty() ? "" : ", ") + s;
+  if (!silent.empty()) out.push_back("Health of " + silent);
+  return out;
+}
+
+bool Station::Impl::wait_vehicle_endpoints(std::uint8_t command) {
+  const auto until =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(p.discovery_timeout_s);
+  std::string last;
+  while (!ctx.stop.load()) {
+    const auto missing = missing_vehicle_endpoints();
+    if (missing.empty()) {
+      if (!last.empty())
+        std::cerr << "station: every vehicle endpoint matched; sending "
+                  << bus::command_name(command) << "\n";
+      return true;
+    }
+    std::string line;
+    for (const auto& m : missing) line += (line.empty() ? "" : "; ") + m;
+    if (line != last) {
+      std::cerr << "station: " << bus::command_name(command)
+                << " refused: not yet matched: " << line << "\n";
+      last = line;
+    }
+    if (std::chrono::steady_clock::now() >= until) {
+      std::cerr << "station: gave up after " << p.discovery_timeout_s
+                << " s (station.discovery_timeout_s): still missing " << line << "\n";
+      return false;
+    }
+    std::this_thread::sleep_for(100ms);
+  }
+  return false;
+}
+
 bool Station::Impl::command_and_wait(std::uint8_t command, const std::string& mission_id) {
+  // The vehicle moves on these: only once every vehicle endpoint is there to act and report.
+  if ((command == msg::CMD_ARM || command == msg::CMD_START || command == msg::CMD_RESUME) &&
+      !wait_vehicle_endpoints(command))
+    return false;
   // A command carries its issue time on the vehicle's clock; until the station knows that clock
   // (its bus clock started, or a PathStatus heard) the stamp would be refused as expired.
   if (!vehicle_time.known(ctx.clock)) {

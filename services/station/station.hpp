@@ -24,6 +24,10 @@ struct StationParams {
   double discovery_timeout_s = 20.0;  ///< wall time to wait for guidance to appear on the bus
   double link_timeout_s = 3.0;        ///< wall time without PathStatus: the link counts as lost
   double link_wait_s = 300.0;         ///< run: wall time to wait for a lost link to come back
+  /// run: a completed mission whose max cross-track or navigation error (estimate vs truth, in
+  /// simulation) exceeds these is reported "degraded" with the figure (exit 5), not "completed".
+  double degraded_cross_track_m = 0.5;
+  double degraded_nav_error_m = 0.5;
   bool auto_resume = false;  ///< run: resume a mission the vehicle paused for link loss, once back
   /// Pre-upload checks: the vehicle and soil (vehicle.*, soil.*, deploy/config/vehicle.yaml),
   /// station.feasibility.* (the model's thresholds) and the mission limits, mission.* and the

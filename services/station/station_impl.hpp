@@ -116,6 +116,13 @@ struct Station::Impl {
   std::uint32_t send(std::uint8_t command, const std::string& mission_id,
                      std::uint32_t resend_id = 0);
   bool wait_guidance();
+  /// What of the vehicle this station has not matched or heard yet (empty: all of it): the
+  /// MissionCommand readers of guidance and motor_io, guidance's Mission reader and PathStatus,
+  /// fusion's NavState, motor_io's TrackOdometry, and the Health of every vehicle service.
+  std::vector<std::string> missing_vehicle_endpoints();
+  /// Before a command that moves the vehicle: waits (discovery_timeout_s) until nothing is
+  /// missing, printing what is each time that changes ("arm refused: ..."). False on timeout.
+  bool wait_vehicle_endpoints(std::uint8_t command);
   /// Sends a command and waits for guidance to answer it; prints the refusal reason.
   bool command_and_wait(std::uint8_t command, const std::string& mission_id);
   /// After guidance accepted Arm/Start/Resume `id`: re-sends it until motor_io's odometry shows

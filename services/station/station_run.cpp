@@ -2,6 +2,7 @@
 #include <cmath>
 #include <functional>
 #include <iomanip>
+#include <thread>
 
 #include "guidance/path.hpp"
 #include "station/station_impl.hpp"
@@ -125,6 +126,14 @@ int Station::run_mission(const tp::guidance::Mission& m, const std::string& out_
   for (const auto& w : m.waypoints) mean_speed += w.speed_m_s / m.waypoints.size();
   const double limit_s =
       s.p.run_timeout_factor * path.length_m() / std::max(mean_speed, 0.01) + 60.0;
+  // t0 must be a time on the station's own clock: on the bus clock, commands can go out (stamped
+  // from the vehicle's PathStatus) before the station's clock reader has its first sample, and a
+  // t0 of 0 would put the run timeout behind it at once.
+  const auto clock_wait =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(s.p.discovery_timeout_s);
+  while (s.ctx.clock.now() < 0 && !s.ctx.stop.load() &&
+         std::chrono::steady_clock::now() < clock_wait)
+    std::this_thread::sleep_for(20ms);
   const time::Nanos t0 = s.now();
   time::Nanos next_progress = t0, next_heartbeat = t0;
   std::vector<tp::eval::RunSample> samples;
@@ -142,12 +151,16 @@ int Station::run_mission(const tp::guidance::Mission& m, const std::string& out_
     seen = s.ctx.bus.notifier().wait(seen, 50ms);
     const time::Nanos now = s.now();
     s.poll_health();
+    // Only our vehicle's samples: another vehicle may share the domain.
+    const std::string& me = s.ctx.bus.vehicle_id();
     for (auto& n : s.nav_r->take()) {
+      if (n.vehicle_id().to_string() != me) continue;
       s.feed_nav(n);
       nav = n;
     }
     s.poll_vehicle();
-    for (auto& r : s.ref_r->take()) ref = r;
+    for (auto& r : s.ref_r->take())
+      if (r.vehicle_id().to_string() == me) ref = r;
     const auto wall = std::chrono::steady_clock::now();
     const auto arrived = s.poll_status();
     if (arrived) status = arrived;
@@ -181,6 +194,7 @@ int Station::run_mission(const tp::guidance::Mission& m, const std::string& out_
     };
     if (have_truth) {
       for (auto& t : s.truth_r->take()) {
+        if (t.vehicle_id().to_string() != me) continue;
         record(t.pose().x_m(), t.pose().y_m(), t.pose().yaw_rad(), t.vx_m_s(), t.slip_left(),
                t.slip_right(), t.hdr().stamp_ns());
       }
@@ -238,13 +252,25 @@ int Station::run_mission(const tp::guidance::Mission& m, const std::string& out_
     std::cerr << std::fixed << std::setprecision(1) << "station: the link was lost "
               << link.losses() << " time(s), longest " << link.longest_s() << " s\n";
   if (outcome != "link lost") s.command_and_wait(msg::CMD_DISARM, m.id);
-  const auto summary = tp::eval::evaluate(m, samples, outcome);
+  auto summary = tp::eval::evaluate(m, samples, outcome);
+  // Reaching the end of the path is not success when the vehicle was far off it, or did not
+  // know where it was: say so, with the figures.
+  if (summary.outcome == "completed" && (summary.max_cross_track_m > s.p.degraded_cross_track_m ||
+                                         summary.max_nav_error_m > s.p.degraded_nav_error_m)) {
+    summary.outcome = "degraded";
+    std::cerr << std::fixed << std::setprecision(3)
+              << "station: mission DEGRADED: reached the end with max cross-track "
+              << summary.max_cross_track_m << " m (limit " << s.p.degraded_cross_track_m
+              << " m) and max navigation error " << summary.max_nav_error_m << " m (limit "
+              << s.p.degraded_nav_error_m << " m)\n";
+  }
   std::cout << tp::eval::format_summary(summary) << std::endl;
   if (!out_dir.empty()) {
     tp::eval::write_run_files(out_dir, m, samples, summary);
     std::cout << "station: wrote " << out_dir
               << "/summary.json, trajectory.csv, trajectory.png, history.png" << std::endl;
   }
+  if (summary.outcome == "degraded") return 5;
   return outcome == "completed" ? 0 : 4;
 }
 

@@ -171,6 +171,7 @@ struct WebServer::Impl {
     c.command(command);
     c.mission_id("");
     c.command_id(id);
+    c.status_stamp_ns(static_cast<std::uint64_t>(vehicle_time.last_heard()));
     std::lock_guard<std::mutex> lk(pub_m);
     // Stamped with the issue time on the vehicle's clock: guidance and motor_io expire it.
     return cmd_w->publish(c, vehicle_time.now(ctx.clock));

@@ -49,7 +49,8 @@ LawKind parse_law_kind(const std::string& text);
 class TrackLaw {
  public:
   virtual ~TrackLaw() = default;
-  /// dt_s [s] since the previous step. Invalid output (valid = false) is not sent to the drives.
+  /// dt_s [s] since the previous step. Invalid output (valid = false) is not sent to the drives:
+  /// the stack sends an inactive (zero) command instead, as tp-control does.
   virtual tp::baselines::TrackCommand update(const tp::baselines::PathTrackingInputs& in,
                                              double dt_s) = 0;
   /// Called whenever guidance is not active (stopped, paused): clears any integral.

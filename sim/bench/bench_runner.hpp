@@ -1,8 +1,9 @@
-// tp::bench — the in-process vehicle stack of sim/sil (plant + sensors -> fusion -> guidance ->
-// control -> motor I/O gate -> plant, each stepped at its service's rate) with the controller
-// replaced by any TrackLaw, so the paper's controller, trackpilot's and the baselines run in the
-// same plant with the same sensors, fusion, guidance and drive limits. With the trackpilot law
-// it reproduces tp::sil::run_mission exactly (tests/sil_compare checks it).
+// tp::bench — the in-process vehicle stack of sim/sil (tp::sil::run_stack: plant + sensors ->
+// fusion -> guidance -> control -> motor I/O -> plant, each stepped at its service's rate through
+// the services' cores) with the controller replaced by any TrackLaw, so the paper's controller,
+// trackpilot's and the baselines run in the same plant with the same sensors, fusion, guidance
+// and drive rules. With the trackpilot law it reproduces tp::sil::run_mission exactly
+// (tests/sil_compare checks it).
 #pragma once
 
 #include <string>
@@ -17,7 +18,7 @@ namespace tp::bench {
 struct BenchResult {
   tp::sil::SilResult run;     ///< summary, samples, final state, gate failsafe steps
   long control_steps = 0;     ///< control steps with an active reference
-  long invalid_commands = 0;  ///< of those, commands the law refused (valid = false)
+  long invalid_commands = 0;  ///< of those, commands the law refused (valid = false: sent inactive)
   long limited_commands = 0;  ///< of those, commands cut by a rate or sprocket limit
   double wall_s = 0;          ///< wall-clock time of the run [s]
 };

@@ -1,11 +1,16 @@
 // tp-plant: the simulated soft-soil tracked vehicle standing in for the motor drivers, encoders,
 // rate gyro and pose-fix system. It subscribes and publishes exactly what the hardware side
 // would (tp/hw/*, tp/nav/pose_fix), plus the bus clock and the truth, and integrates the
-// vehicle model at plant.rate_hz, paced to plant.real_time_factor x wall time.
+// vehicle model at plant.rate_hz, paced to plant.real_time_factor x wall time. With --clock system
+// (hardware-in-the-loop and fault tests at 1x real time) its stamps are the host's monotonic clock,
+// as a real drive's and gyro's would be, so the services can run on the system clock beside it.
+// SIGUSR1 stops the pose fixes (a localisation outage, for fault tests), SIGUSR2 brings them back.
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <iostream>
 #include <random>
 #include <thread>
@@ -18,6 +23,12 @@
 #include "sim/model/sensors.hpp"
 
 namespace {
+
+std::atomic<bool> g_fix_outage{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void on_fix_signal(int sig) {
+  g_fix_outage.store(sig == SIGUSR1);
+}
 
 using PlantServiceParams = tp::sim::PlantConfig;
 
@@ -49,6 +60,11 @@ class PlantNode {
         p_.drawbar_rate_hz > 0 ? tp::time::from_seconds(1.0 / p_.drawbar_rate_hz) : 0;
     tp::time::Nanos t = 0, next_clock = 0, next_truth = 0, next_drawbar = 0;
     const auto wall0 = std::chrono::steady_clock::now();
+    if (dynamic_cast<const tp::time::SystemClock*>(&ctx_.clock)) {
+      if (p_.real_time_factor != 1.0)
+        throw tp::params::ParamError("plant: --clock system runs at real time; --rtf must be 1");
+      epoch_ = ctx_.clock.now();
+    }
     std::cerr << "plant: start at (" << p_.start_x_m << ", " << p_.start_y_m << ", "
               << p_.start_yaw_rad << " rad), real-time factor " << p_.real_time_factor << "\n";
     health_.set(tp::msg::HEALTH_OK);
@@ -69,8 +85,8 @@ class PlantNode {
         tp::msg::Clock c;
         c.real_time_factor(p_.real_time_factor);
         c.paused(false);
-        clock_w_->publish(c, t);
-        health_.step(t);
+        clock_w_->publish(c, epoch_ + t);
+        health_.step(epoch_ + t);
         next_clock += clock_period;
         // Pace: simulated time t should be reached at wall0 + t / rtf.
         const auto target =
@@ -79,7 +95,7 @@ class PlantNode {
       }
     }
     health_.set(tp::msg::HEALTH_STOPPED);
-    health_.step(t);
+    health_.step(epoch_ + t);
   }
 
  private:
@@ -111,15 +127,15 @@ class PlantNode {
       f.left_rad_s(e.left_rad_s);
       f.right_rad_s(e.right_rad_s);
       f.counts_per_rev(static_cast<std::uint32_t>(p_.sensors.encoder_counts_per_rev));
-      fb_w_->publish(f, e.stamp_ns);
+      fb_w_->publish(f, epoch_ + e.stamp_ns);
     }
     for (const auto& g : out.gyros) {
       tp::msg::GyroSample m;
       m.rate_rad_s(g.rate_rad_s);
-      gyro_w_->publish(m, g.stamp_ns);
+      gyro_w_->publish(m, epoch_ + g.stamp_ns);
     }
     for (const auto& x : out.fixes) {
-      if (!p_.publish_fixes) break;
+      if (!p_.publish_fixes || g_fix_outage.load()) break;
       tp::msg::PoseFix f;
       f.pose().x_m(x.x_m);
       f.pose().y_m(x.y_m);
@@ -127,7 +143,7 @@ class PlantNode {
       std::copy(x.cov.begin(), x.cov.end(), f.cov().begin());
       f.source(tp::msg::FIX_SIMULATED);
       f.latency_s(tp::time::to_seconds(x.available_at_ns - x.capture_stamp_ns));
-      fix_w_->publish(f, x.capture_stamp_ns);
+      fix_w_->publish(f, epoch_ + x.capture_stamp_ns);
     }
   }
 
@@ -148,7 +164,7 @@ class PlantNode {
     m.traction_right_n(s.traction_right_n);
     m.hose_fx_n(s.hose_fx_n);
     m.hose_fy_n(s.hose_fy_n);
-    truth_w_->publish(m, t);
+    truth_w_->publish(m, epoch_ + t);
   }
 
   // The load cell: the hose pull of the plant's hose model, resolved in the body frame.
@@ -161,7 +177,7 @@ class PlantNode {
     const double sd = p_.drawbar_noise_std_n;
     m.force_n(-fx_body + sd * unit_noise_(rng_));
     m.lateral_n(fy_body + sd * unit_noise_(rng_));
-    drawbar_w_->publish(m, t);
+    drawbar_w_->publish(m, epoch_ + t);
   }
 
   tp::bus::ServiceContext& ctx_;
@@ -182,6 +198,9 @@ class PlantNode {
   bool enable_ = false;
   std::uint64_t bad_drive_ = 0;
   tp::time::Nanos last_drive_ = -1;
+  // Added to every stamp: 0 on the simulation clock, the monotonic time at t = 0 on the system
+  // clock.
+  tp::time::Nanos epoch_ = 0;
 };
 
 }  // namespace
@@ -211,6 +230,8 @@ int main(int argc, char** argv) {
             ->check(CLI::ExistingFile);
       }};
   return tp::bus::run_service(argc, argv, spec, reg, [&](tp::bus::ServiceContext& ctx) {
+    std::signal(SIGUSR1, on_fix_signal);
+    std::signal(SIGUSR2, on_fix_signal);
     PlantNode node(ctx, p);
     node.run();
   });

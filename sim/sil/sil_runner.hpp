@@ -1,7 +1,11 @@
 // tp::sil — the whole vehicle stack in one process, no DDS: plant + sensors -> fusion ->
-// guidance -> control -> motor I/O gate -> plant, each library stepped at its service's rate,
-// with the same parameters the services load. Used by the simulation-in-the-loop tests (the way
-// PX4 tests its EKF against a sensor simulator) and by batch tools.
+// guidance -> control -> motor I/O -> plant, each stepped at its service's rate, with the same
+// parameters the services load and the same DDS-free cores they call: tp::estimation::
+// FusionStep (the EKF, NavValidity and the yaw rate NavState carries), tp::guidance::
+// MissionExecutor with the StepExtras guidance gives it (DriveWatch, slip, region) and
+// tp::drive::MotorIoStep (arming on the operator's command, latched stops, geofence). An operator
+// arms and starts the mission as tp-station does. Used by the simulation-in-the-loop tests (the
+// way PX4 tests its EKF against a sensor simulator), by the bench tools and by batch runs.
 #pragma once
 
 #include <optional>
@@ -9,7 +13,10 @@
 #include <vector>
 
 #include "config/process_config.hpp"
+#include "drive/motor_io_step.hpp"
+#include "estimation/fusion_step.hpp"
 #include "eval/run_eval.hpp"
+#include "guidance/executor.hpp"
 #include "guidance/mission.hpp"
 #include "sim/model/open_loop.hpp"
 #include "sim/model/plant_config.hpp"
@@ -34,16 +41,51 @@ struct SilOptions {
   double max_time_s = 0;       ///< 0: 3 x (path length / mean speed) + 60 s
   double start_delay_s = 2;    ///< time for fusion to initialise before Start
   double sample_rate_hz = 20;  ///< RunSample recording rate
+  /// A fault to inject: the control process sends no command from this long after Start
+  /// [s] (< 0: never) ...
+  double control_silent_at_s = -1;
+  double control_silent_for_s = 0;  ///< ... for this long [s]
 };
 
 struct SilResult {
   tp::eval::RunSummary summary;
   std::vector<tp::eval::RunSample> samples;
-  std::string final_state;    ///< executor state at the end ("completed", ...)
+  /// Executor state at the end: "completed", "aborted", "failed", "paused" (a stop that only the
+  /// operator can resume, and the SIL has none), "timeout" or "never started".
+  std::string final_state;
+  tp::guidance::Cause stop_cause = tp::guidance::Cause::None;  ///< the executor's at the end
+  std::string stop_reason;                                     ///< the executor's at the end
   long gate_stale_steps = 0;  ///< motor I/O steps in the Stale failsafe
+  /// The first fault stop motor_io latched after it was armed (None: none), with its reason.
+  tp::drive::StopCause drive_stop = tp::drive::StopCause::None;
+  std::string drive_stop_reason;
+  long commands_refused = 0;  ///< track commands motor_io refused while armed
 };
 
-/// Runs `mission` from its start pose (or the plant's configured start) until it ends.
+/// The control process of the in-process stack: tp-control's controller (run_mission) or a
+/// bench law (tp::bench). Stepped at control.rate_hz.
+class StackControl {
+ public:
+  struct Command {
+    bool valid = false;  ///< false: refused; the stack sends an inactive (zero) command
+    double left_rad_s = 0, right_rad_s = 0;
+  };
+  virtual ~StackControl() = default;
+  /// Guidance is active and navigation valid: sprocket speeds for `guidance`'s reference and
+  /// `nav` (as fusion publishes it), dt_s [s] since the previous step.
+  virtual Command update(const tp::guidance::StepOutput& guidance,
+                         const tp::estimation::NavSolution& nav, double dt_s) = 0;
+  /// Called whenever no command is active (guidance idle, navigation invalid, refused).
+  virtual void reset() = 0;
+};
+
+/// Runs `mission` with `control` from its start pose (or the plant's configured start) until it
+/// ends. Throws std::invalid_argument when the mission is refused, std::runtime_error when the
+/// operator's Start is.
+SilResult run_stack(const StackConfig& cfg, const tp::guidance::Mission& mission,
+                    StackControl& control, const SilOptions& opt = {});
+
+/// run_stack with tp-control's controller (tp::control::TrackSpeedController).
 SilResult run_mission(const StackConfig& cfg, const tp::guidance::Mission& mission,
                       const SilOptions& opt = {});
 

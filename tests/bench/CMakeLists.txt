@@ -33,6 +33,17 @@ if(TARGET tp_bus AND TARGET tp_sil AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_
   target_compile_definitions(bench_system PRIVATE TP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(bench_system PRIVATE tp_bus tp_sil tp_cli)
 endif()
+# Soak: the multi-process stack flying missions back to back for hours of bus time.
+if(TARGET tp_bus AND TARGET tp_guidance AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_soak.cpp)
+  add_executable(bench_soak bench_soak.cpp ../system/stack.cpp)
+  target_compile_definitions(bench_soak PRIVATE TP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(bench_soak PRIVATE tp_bus tp_guidance tp_cli)
+  foreach(_svc tp-plant tp-motor-io tp-fusion tp-guidance tp-control tp-station)
+    if(TARGET ${_svc})
+      add_dependencies(bench_soak ${_svc})
+    endif()
+  endforeach()
+endif()
 # Smoke tests (label bench): each system benchmark in a very short mode; they fail when a program
 # fails or prints a figure that is not finite. Not timed: the figures are not checked.
 if(TARGET bench_system)
@@ -64,5 +75,13 @@ if(TARGET bench_system)
                    --startup-reps 1
                    --sil-repeats 1 --out ${CMAKE_CURRENT_BINARY_DIR}/bench_system_smoke.md)
   set_tests_properties(bench_system_smoke PROPERTIES LABELS bench TIMEOUT 180 RUN_SERIAL TRUE
+                       FAIL_REGULAR_EXPRESSION "${_tp_bench_not_finite}")
+endif()
+if(TARGET bench_soak)
+  # Two legs (a mission and its transit); the RSS bound is loose: two missions measure no leak.
+  add_test(NAME bench_soak_smoke
+           COMMAND bench_soak --duration-s 1 --min-missions 2 --rtf 10 --max-rss-growth-pct 50
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/bench_soak_smoke.md)
+  set_tests_properties(bench_soak_smoke PROPERTIES LABELS bench TIMEOUT 300 RUN_SERIAL TRUE
                        FAIL_REGULAR_EXPRESSION "${_tp_bench_not_finite}")
 endif()

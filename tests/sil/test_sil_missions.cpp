@@ -91,8 +91,10 @@ TEST(PaperGains, Table2FliesTheSlowLaneChange) {
 
 // Disturbances the paper names: the hose pulling sideways, and fixes that stop for a while.
 TEST(Robustness, HoseAndFixDropout) {
-  const auto r = run("circle_r1_0p1", {"hose.force_n=60", "sensors.fix.dropout_start_s=20",
-                                       "sensors.fix.dropout_duration_s=15"});
+  // Dead reckoning through a 15 s outage is allowed here (by default fusion holds after 5 s).
+  const auto r =
+      run("circle_r1_0p1", {"hose.force_n=60", "sensors.fix.dropout_start_s=20",
+                            "sensors.fix.dropout_duration_s=15", "fusion.fix_timeout_s=20"});
   EXPECT_EQ(r.final_state, "completed");
   EXPECT_LT(r.summary.max_cross_track_m, 0.09);
   EXPECT_LT(r.summary.max_nav_error_m, 0.1);

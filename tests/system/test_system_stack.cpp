@@ -87,8 +87,10 @@ TEST(SystemStack, MalformedMessagesAreRejectedAndNothingCrashes) {
   auto mission_w = bus.writer<tp::msg::Mission>(tp::bus::topic::kMission, tp::bus::qos::kMission);
   auto cmd_w =
       bus.writer<tp::msg::MissionCommand>(tp::bus::topic::kMissionCommand, tp::bus::qos::kCommands);
+  // Stronger than control (command authority, bus/topics.hpp): a forger claiming the topic is
+  // heard, so motor_io's own checks are what stop it.
   auto speed_w = bus.writer<tp::msg::TrackSpeedCommand>(tp::bus::topic::kTrackSpeedCommand,
-                                                        tp::bus::qos::kCommands);
+                                                        tp::bus::qos::kCommands, 1000000);
   auto status_r =
       bus.reader<tp::msg::PathStatus>(tp::bus::topic::kPathStatus, tp::bus::qos::kState);
   auto truth_r = bus.reader<tp::msg::PlantTruth>(tp::bus::topic::kPlantTruth, tp::bus::qos::kState);

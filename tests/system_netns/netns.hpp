@@ -49,6 +49,10 @@ class HostPair {
   /// Removes the drop rules.
   void restore();
   const std::string& ns(Host h) const { return h == Host::Vehicle ? vehicle_ns_ : surface_ns_; }
+  /// The tether's interface on each host.
+  const std::string& interface(Host h) const {
+    return h == Host::Vehicle ? vehicle_if_ : surface_if_;
+  }
 
  private:
   void must(const std::vector<std::string>& argv, const std::string& what);

@@ -18,7 +18,12 @@ namespace {
 
 // max 10 rad/s, accel 20 rad/s^2 (2 rad/s per 0.1 s step), timeout 0.5 s, stop 10 rad/s^2.
 DriveLimits limits() {
-  return DriveLimits{};
+  DriveLimits l;
+  l.max_speed_rad_s = 10.0;
+  l.max_accel_rad_s2 = 20.0;
+  l.command_timeout_s = 0.5;
+  l.stop_decel_rad_s2 = 10.0;
+  return l;
 }
 
 CommandGate armed_gate() {

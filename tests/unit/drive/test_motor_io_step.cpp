@@ -168,6 +168,29 @@ TEST(MotorIoStep, GeofenceLatchesOutsideRegionPlusMargin) {
   EXPECT_FALSE(l.run(0.5).armed);
 }
 
+// The fence looks ahead: inside region + margin but heading out fast enough to cross it within
+// lookahead_s, the tracks stop now; the same pose at rest or heading inwards is fine.
+TEST(MotorIoStep, GeofenceStopsBeforeTheVehicleReachesTheMargin) {
+  tp::drive::Fence fence;
+  fence.enabled = true;
+  fence.region = {0.0, 6.0, 0.0, 3.7};
+  fence.margin_m = 0.3;
+  fence.lookahead_s = 0.5;
+  Loop l(fence);
+  l.core.on_pose(1.0, 1.0, true, l.t);
+  l.operator_sends(true, MissionPhase::Armed);
+  l.operator_sends(true, MissionPhase::Running);
+  EXPECT_TRUE(l.run(0.1).armed);
+  l.core.on_pose(6.25, 1.0, true, l.t, 3.14159, 0.1);  // heading back in
+  EXPECT_FALSE(l.run(0.1).latched);
+  l.core.on_pose(6.25, 1.0, true, l.t, 0.0, 0.05);  // 2.5 cm ahead: 6.275 m, inside
+  EXPECT_FALSE(l.run(0.1).latched);
+  l.core.on_pose(6.25, 1.0, true, l.t, 0.0, 0.2);  // 0.1 m ahead: 6.35 m, outside
+  const auto out = l.core.step(l.t, kDt);
+  EXPECT_TRUE(out.latched);
+  EXPECT_EQ(out.cause, StopCause::Geofence);
+}
+
 TEST(MotorIoStep, NormalDisarmIsNoFaultButArmingAgainNeedsTheOperator) {
   Loop l;
   l.operator_sends(true, MissionPhase::Armed);

@@ -305,13 +305,12 @@ TEST(TrackEkf, SixtySecondsWithoutFixes) {
     ASSERT_GT(e.position_std_m, last_std) << s;  // grows every second
     last_std = e.position_std_m;
     EXPECT_NEAR(e.time_since_fix_s, s + 0.005, 1e-9);
-    if (s < 5) {
-      EXPECT_TRUE(e.valid) << s;  // within fix_timeout_s
+    // Dead reckoning: valid within fix_timeout_s while the std is small, never after it.
+    EXPECT_EQ(e.valid, s < 5 && e.position_std_m <= 0.3) << s;
+    if (s < 3) {
+      EXPECT_TRUE(e.valid) << s;
     }
     went_invalid = went_invalid || !e.valid;
-    if (!e.valid) {
-      EXPECT_GT(e.position_std_m, 0.3);
-    }
   }
   EXPECT_TRUE(went_invalid);
   EXPECT_GT(last_std, 0.3);

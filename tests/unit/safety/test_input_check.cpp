@@ -36,6 +36,7 @@ TEST(InputCheck, GateCountsPerTopicAndReasonAndNamesTheTopic) {
   EXPECT_EQ(m.rejected_count("tp/nav/pose_fix", Reject::Future), 2u);
   EXPECT_EQ(m.rejected_count("tp/motor_io/yaw_rate", Reject::NonFinite), 1u);
   EXPECT_EQ(m.rejected_total(), 4u);
+  EXPECT_EQ(m.foreign_total(), 1u);
   const auto line = m.recent(5 * kS);
   ASSERT_TRUE(line);
   EXPECT_NE(line->find("tp/motor_io/yaw_rate"), std::string::npos) << *line;
@@ -44,6 +45,10 @@ TEST(InputCheck, GateCountsPerTopicAndReasonAndNamesTheTopic) {
   g.check("tp/nav/pose_fix", "tp1", 9 * kS + 86400 * kS, 9 * kS, p);
   EXPECT_NE(m.recent(9 * kS)->find("86400.000 s in the future (3 so far)"), std::string::npos)
       << *m.recent(9 * kS);
+  // Another vehicle's samples are counted but are no Health warning.
+  EXPECT_FALSE(g.check("tp/nav/pose_fix", "tp2", 20 * kS, 20 * kS, p));
+  EXPECT_EQ(m.foreign_total(), 2u);
+  EXPECT_FALSE(m.recent(20 * kS));
 }
 
 TEST(InputCheck, AllFinite) {

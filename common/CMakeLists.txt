@@ -7,4 +7,5 @@ endforeach()
 # The one library that talks Fast DDS.
 if(TP_BUILD_DDS)
   add_subdirectory(bus)
+  add_subdirectory(security)
 endif()

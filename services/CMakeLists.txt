@@ -1,5 +1,5 @@
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-foreach(svc station motor_io fusion guidance control recorder vision_tools vision ident)
+foreach(svc station motor_io fusion guidance control recorder vision_tools vision ident keys)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${svc}/CMakeLists.txt)
     add_subdirectory(${svc})
   endif()

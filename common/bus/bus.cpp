@@ -110,10 +110,24 @@ Bus::Bus(const BusOptions& options) : options_(options) {
     }
     if (!merged) props.emplace_back("fastdds.statistics", statistics);
   }
-  // No participant listener: with StatusMask::all() it would swallow on_data_available.
-  participant_ = f->create_participant(options_.domain_id, pqos, nullptr, dds::StatusMask::none());
+  security_ = configure_security(options_.security, options_.name, pqos);
+  // A listener only on a secured bus (discovery and authentication callbacks, which Fast DDS
+  // calls whatever the mask); StatusMask::none(): with all() it would swallow on_data_available.
+  if (security_.secured) participant_listener_ = make_security_listener(options_.name);
+  if (security_.secured) SecurityEvents::instance().note_reason("");
+  participant_ = f->create_participant(options_.domain_id, pqos, participant_listener_.get(),
+                                       dds::StatusMask::none());
   if (!participant_) {
-    throw BusError("cannot create DDS participant on domain " + std::to_string(options_.domain_id));
+    std::string why;
+    if (security_.secured) {
+      const auto reason = SecurityEvents::instance().last_reason();
+      why = ": DDS Security refused identity " + security_.identity +
+            (reason.empty() ? " (its certificate, permissions or governance: check them with "
+                              "tp-keys list)"
+                            : " (" + reason + ")");
+    }
+    throw BusError("cannot create DDS participant on domain " + std::to_string(options_.domain_id) +
+                   why);
   }
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -40,6 +41,72 @@ struct BusError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// DDS Security of a participant (README, "DDS Security"). A profile that sets the participant
+/// property tp.security=required (deploy/dds/vehicle.xml, surface.xml) refuses to run without it
+/// unless `insecure` is set; the simulation profile runs plain unless a keystore is given.
+struct SecurityOptions {
+  /// Keystore folder (security/keystore.hpp; enclaves/HOST/NAME). Empty: the TP_KEYSTORE
+  /// environment variable, else the profile's tp.security.keystore property, if any.
+  std::string keystore;
+  /// The enclave, HOST/NAME. Empty: <host>/<BusOptions::name>, the host from the TP_HOST
+  /// environment variable, else the profile's tp.security.host property.
+  std::string identity;
+  /// Run without DDS Security although the profile requires it: Health warns all the time.
+  /// The environment variable TP_INSECURE=1 (host.env) does the same.
+  bool insecure = false;
+};
+
+/// What a Bus runs as: shown in every Health sample.
+struct SecurityStatus {
+  bool secured = false;
+  std::string identity;      ///< HOST/NAME, or empty when not secured
+  std::string subject;       ///< the certificate's subject
+  std::int64_t not_after_s = 0;  ///< end of the certificate's validity [s since epoch, UTC]
+  /// Non-empty when running without the security the profile asks for (--insecure).
+  std::string warning;
+};
+
+/// Thrown for a security set-up the operator must fix (no keystore, a missing or broken
+/// enclave): a service exits with code 2 for it, as for any configuration error.
+struct SecurityConfigError : BusError {
+  using BusError::BusError;
+};
+
+/// What DDS Security refused in this process, for Health and the log: participants whose
+/// handshake failed (with the identity they claim and Fast DDS's reason) and permission errors.
+/// Filled from the participant's authentication callback and Fast DDS's SECURITY log
+/// (a Log consumer the first secured Bus installs).
+class SecurityEvents {
+ public:
+  static SecurityEvents& instance();
+  /// Records an event (printed to stderr once per distinct text).
+  void add(const std::string& text);
+  /// Events after `seen` (updated); the newest last.
+  std::vector<std::string> since(std::uint64_t& seen);
+  /// The latest reason Fast DDS's security plugins logged ("certificate has expired", ...).
+  std::string last_reason();
+  void note_reason(const std::string& reason);
+  std::uint64_t count();
+  /// The program name printed before each event (the first Bus sets it).
+  void set_program(const std::string& name);
+
+ private:
+  std::mutex m_;
+  std::vector<std::string> events_;
+  std::uint64_t total_ = 0;
+  std::string reason_, program_ = "trackpilot";
+  std::vector<std::string> printed_;
+};
+
+/// Resolves `options` against the participant QoS from the profile and, when secured, adds the
+/// builtin plugins' properties (PKI-DH, Access-Permissions, AES-GCM-GMAC) for the enclave.
+SecurityStatus configure_security(const SecurityOptions& options, const std::string& name,
+                                  dds::DomainParticipantQos& pqos);
+
+/// The participant listener of a secured Bus (handshake results into SecurityEvents); the first
+/// call also routes Fast DDS's log through SecurityEvents.
+std::unique_ptr<dds::DomainParticipantListener> make_security_listener(const std::string& program);
+
 struct BusOptions {
   int domain_id = 0;
   std::string profile_file;  ///< DDS XML profile file; empty: the FASTRTPS_DEFAULT_PROFILES_FILE
@@ -55,6 +122,7 @@ struct BusOptions {
   /// (--participant-profile), or Fast DDS's own environment variable FASTDDS_STATISTICS.
   /// An unknown name is a BusError. Costs: one extra writer per topic, and their samples.
   std::string statistics;
+  SecurityOptions security;
 };
 
 /// Wakes a waiting service loop when data arrives or time moves.
@@ -227,6 +295,7 @@ class Bus {
 
   const std::string& vehicle_id() const { return options_.vehicle_id; }
   int domain_id() const { return options_.domain_id; }
+  const SecurityStatus& security() const { return security_; }
   Notifier& notifier() { return notifier_; }
 
   /// `ownership_strength`: on a topic with one command authority (authority::owned), the
@@ -249,7 +318,7 @@ class Bus {
                                                dds::StatusMask::publication_matched());
     if (!w->writer_)
       throw BusError("cannot create writer for " + topic_name + " (profile " + qos_class +
-                     ".writer)");
+                     ".writer)" + not_permitted());
     return w;
   }
 
@@ -275,11 +344,17 @@ class Bus {
                                                     << dds::StatusMask::subscription_matched());
     if (!r->reader_)
       throw BusError("cannot create reader for " + topic_name + " (profile " + qos_class +
-                     ".reader)");
+                     ".reader)" + not_permitted());
     return r;
   }
 
  private:
+  /// ": not permitted to IDENTITY?" on a secured bus (a refused endpoint is the usual cause).
+  std::string not_permitted() const {
+    return security_.secured
+               ? ": does the permissions document of " + security_.identity + " allow it?"
+               : "";
+  }
   template <class T>
   dds::Topic* topic(const std::string& name) {
     std::lock_guard<std::mutex> lk(m_);
@@ -305,6 +380,8 @@ class Bus {
   }
 
   BusOptions options_;
+  SecurityStatus security_;
+  std::unique_ptr<dds::DomainParticipantListener> participant_listener_;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;

@@ -14,6 +14,7 @@
 #include "bus/watchdog.hpp"
 #include "cli/cli.hpp"
 #include "config/process_config.hpp"
+#include "security/pki.hpp"
 
 namespace tp::bus {
 namespace {
@@ -24,7 +25,24 @@ void on_signal(int) {
   g_stop.store(true);
 }
 
+std::string security_line(const SecurityStatus& s) {
+  if (s.secured)
+    return "DDS Security as " + s.identity + ", " + s.subject + ", certificate valid until " +
+           security::iso_utc(static_cast<std::time_t>(s.not_after_s)) + "Z";
+  return s.warning.empty() ? "no DDS Security" : s.warning;
+}
+
 }  // namespace
+
+void add_security_options(CLI::App& app, SecurityOptions& options, const std::string& name) {
+  app.add_option("--keystore", options.keystore,
+                 "DDS Security keystore (tp-keys init; default: the profile's tp.security.keystore)")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--identity", options.identity,
+                 "DDS Security identity HOST/NAME (default: the profile's host / " + name + ")");
+  app.add_flag("--insecure", options.insecure,
+               "run without DDS Security although the profile requires it (Health warns)");
+}
 
 int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Registry& params,
                 const std::function<void(ServiceContext&)>& body) {
@@ -54,6 +72,7 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
   app.add_option("--clock", clock_kind, "time source: bus (simulation clock) or system")
       ->check(CLI::IsMember({"bus", "system"}));
   app.add_flag("--print-params", print_params, "print the parameter table and exit");
+  add_security_options(app, bus_opt.security, spec.name);
   if (spec.add_options) spec.add_options(app);
   if (const auto rc = tp::cli::parse(app, argc, argv)) return *rc;
   if (bus_opt.vehicle_id.empty() || bus_opt.vehicle_id.size() > 31) {
@@ -94,9 +113,13 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
     auto clock = make_clock(bus, clock_kind);
     ServiceContext ctx{spec.name, bus, *clock, g_stop};
     std::cerr << spec.name << ": running on domain " << bus_opt.domain_id << " as vehicle '"
-              << bus_opt.vehicle_id << "' (clock: " << clock_kind << ")\n";
+              << bus_opt.vehicle_id << "' (clock: " << clock_kind << "; "
+              << security_line(bus.security()) << ")\n";
     body(ctx);
     std::cerr << spec.name << ": stopped\n";
+  } catch (const SecurityConfigError& e) {
+    std::cerr << spec.name << ": " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << spec.name << ": error: " << e.what() << "\n";
     return 1;
@@ -106,16 +129,47 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
 
 HealthReporter::HealthReporter(Bus& bus, std::string service, double hold_s)
     : writer_(bus.writer<msg::Health>(topic::kHealth, qos::kDiagnostics)),
+      security_(bus.security()),
       service_(std::move(service)),
-      hold_ns_(time::from_seconds(hold_s)) {}
+      hold_ns_(time::from_seconds(hold_s)) {
+  set(msg::HEALTH_STARTING);
+}
 
 void HealthReporter::set(std::uint8_t state, const std::string& error) {
   wanted_state_ = state;
   wanted_error_ = error.substr(0, 255);
+  // Running without the security the profile asks for, or on a certificate about to expire, is
+  // a standing warning (the service's own problems come first).
+  if (state == msg::HEALTH_OK || state == msg::HEALTH_STARTING) {
+    if (!security_.warning.empty()) {
+      wanted_state_ = msg::HEALTH_WARN;
+      wanted_error_ = security_.warning;
+    } else if (const auto soon = expiry_warning()) {
+      wanted_state_ = msg::HEALTH_WARN;
+      wanted_error_ = *soon;
+    }
+  }
+}
+
+std::optional<std::string> HealthReporter::expiry_warning() const {
+  if (!security_.secured) return std::nullopt;
+  // Certificates are dated in wall time, so this one comparison uses it.
+  const double days = static_cast<double>(security_.not_after_s - std::time(nullptr)) / 86400.0;
+  if (days > kExpiryWarningDays) return std::nullopt;
+  if (days < 0) return "DDS Security certificate of " + security_.identity + " has expired";
+  return "DDS Security certificate of " + security_.identity + " expires in " +
+         std::to_string(static_cast<int>(days)) + " days (tp-keys renew)";
 }
 
 void HealthReporter::step(time::Nanos now) {
   ++steps_;
+  // A refused participant or permission is news for the operator: shown as a WARN (held).
+  std::string refused;
+  for (auto& e : SecurityEvents::instance().since(security_seen_)) refused = std::move(e);
+  if (!refused.empty() && wanted_state_ != msg::HEALTH_ERROR && wanted_state_ != msg::HEALTH_STOPPED) {
+    wanted_state_ = msg::HEALTH_WARN;
+    wanted_error_ = ("DDS Security: " + refused).substr(0, 255);
+  }
   const bool problem = wanted_state_ == msg::HEALTH_WARN || wanted_state_ == msg::HEALTH_ERROR;
   const bool holding =
       (state_ == msg::HEALTH_WARN || state_ == msg::HEALTH_ERROR) && now - raised_ < hold_ns_;
@@ -138,6 +192,8 @@ void HealthReporter::publish_now(time::Nanos now) {
   h.state(state_);
   h.last_error(error_);
   h.steps(steps_);
+  h.identity(security_.identity.substr(0, 64));
+  h.identity_expires_s(security_.not_after_s);
   writer_->publish(h, now);
   changed_ = false;
   next_ = now + 1'000'000'000;

@@ -43,6 +43,9 @@ struct ServiceSpec {
   std::function<std::optional<int>()> run_without_bus = nullptr;
 };
 
+/// Adds --keystore, --identity and --insecure (run_service does it for every service).
+void add_security_options(CLI::App& app, SecurityOptions& options, const std::string& name);
+
 /// Parse options, load parameters, create the bus and clock, install signal handlers and run
 /// `body`. Returns the process exit code.
 int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Registry& params,
@@ -54,14 +57,20 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
 class HealthReporter {
  public:
   HealthReporter(Bus& bus, std::string service, double hold_s = 2.0);
-  /// The state this step found: one of tp::msg::HEALTH_*; `error` empty when none.
+  /// The state this step found: one of tp::msg::HEALTH_*; `error` empty when none. An OK
+  /// state becomes a WARN while the bus runs without the security its profile requires or the
+  /// identity's certificate expires within kExpiryWarningDays.
   void set(std::uint8_t state, const std::string& error = "");
+  static constexpr double kExpiryWarningDays = 30;
   /// Call once per loop step with the bus time.
   void step(time::Nanos now);
   void publish_now(time::Nanos now);
 
  private:
+  std::optional<std::string> expiry_warning() const;
+
   std::unique_ptr<Writer<msg::Health>> writer_;
+  const SecurityStatus& security_;
   std::string service_;
   std::uint8_t state_ = 0, wanted_state_ = 0;
   std::string error_, wanted_error_;
@@ -69,6 +78,7 @@ class HealthReporter {
   bool changed_ = true;
   time::Nanos next_ = 0;
   std::uint64_t steps_ = 0;
+  std::uint64_t security_seen_ = 0;
 };
 
 /// Calls `step(now)` every `period` of clock time until stop; returns when stopped. Tells systemd

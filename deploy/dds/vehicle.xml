@@ -59,6 +59,18 @@
     </transport_descriptors>
     <participant profile_name="trackpilot" is_default_profile="true">
       <rtps>
+        <!-- DDS Security is required on this host (README, "DDS Security"): every service joins
+             as its enclave KEYSTORE/enclaves/vehicle/SERVICE, KEYSTORE being --keystore, else
+             TP_KEYSTORE (host.env), else the value below (deploy/systemd/install.sh
+             --keystore installs the enclaves there). Without a keystore a service exits with
+             code 2; --insecure runs it without security and puts a WARN in its Health. -->
+        <propertiesPolicy>
+          <properties>
+            <property><name>tp.security</name><value>required</value></property>
+            <property><name>tp.security.keystore</name><value>/etc/trackpilot/keys</value></property>
+            <property><name>tp.security.host</name><value>vehicle</value></property>
+          </properties>
+        </propertiesPolicy>
         <name>trackpilot-vehicle</name>
         <userTransports>
           <transport_id>tp_shm</transport_id>

@@ -2,8 +2,14 @@
 # Installs one host's trackpilot services as systemd units. Safe to run again (after a rebuild, or
 # after editing /etc/trackpilot/host.env): it copies only what changed and says what it does.
 #
-#   deploy/systemd/install.sh vehicle|surface [--prefix DIR] [--bin DIR] [--root DIR] [--enable]
+#   deploy/systemd/install.sh vehicle|surface [--keystore KS | --insecure] [--prefix DIR]
+#                             [--bin DIR] [--root DIR] [--enable]
 #
+#   --keystore KS copy this host's DDS Security enclaves (KS/enclaves/<host>/, made by tp-keys
+#                 init) to /etc/trackpilot/keys, root-only; the units hand each service its own
+#                 enclave as systemd credentials. Without it the enclaves must be there already.
+#   --insecure    units without DDS Security (no credentials; TP_INSECURE=1 in host.env): any
+#                 participant on the tether may command the vehicle. Every Health warns.
 #   --prefix DIR  where binaries and the deploy folder go (default /opt/trackpilot)
 #   --bin DIR     the built binaries (default ${TP_BUILD_DIR:-build}/bin of this checkout)
 #   --root DIR    install under DIR instead of / (packaging, checks); no user, no systemctl
@@ -17,6 +23,7 @@
 #                                  with absolute paths; kept if it exists (it is yours to edit)
 #   /etc/trackpilot/dds.xml        deploy/dds/<host>.xml with host.env's TP_SELF_IP/TP_PEER_IP
 #   /etc/systemd/system/           trackpilot-*.service, trackpilot-<host>.target
+#   /etc/trackpilot/keys/          enclaves/<host>/<service>/ (0700 root; keys 0600): --keystore
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 top="$(cd "$here/../.." && pwd)"
@@ -29,15 +36,19 @@ case "$host" in
   surface) units=(trackpilot-station)
            programs=(tp-station)
            defaults=(10.77.0.2 10.77.0.1) ;;
-  *) sed -n '2,9p' "$0" >&2; exit 2 ;;
+  *) sed -n '2,15p' "$0" >&2; exit 2 ;;
 esac
 shift
 prefix=/opt/trackpilot
 bin="${TP_BUILD_DIR:-$top/build}/bin"
 root=""
 enable=0
+keystore=""
+insecure=0
 while [ $# -gt 0 ]; do
   case "$1" in
+    --keystore) keystore="$2"; shift 2 ;;
+    --insecure) insecure=1; shift ;;
     --prefix) prefix="$2"; shift 2 ;;
     --bin) bin="$2"; shift 2 ;;
     --root) root="$(mkdir -p "$2" && cd "$2" && pwd)"; shift 2 ;;
@@ -46,6 +57,14 @@ while [ $# -gt 0 ]; do
   esac
 done
 [[ "$prefix" == /* ]] || { echo "install.sh: --prefix must be absolute" >&2; exit 2; }
+if [ -n "$keystore" ] && [ $insecure -eq 1 ]; then
+  echo "install.sh: --keystore and --insecure contradict each other" >&2
+  exit 2
+fi
+if [ -n "$keystore" ] && [ ! -d "$keystore/enclaves/$host" ]; then
+  echo "install.sh: no $keystore/enclaves/$host (make the keystore with tp-keys init)" >&2
+  exit 2
+fi
 if [ -z "$root" ] && [ "$(id -u)" -ne 0 ]; then
   echo "install.sh: run as root (or with --root DIR)" >&2
   exit 1
@@ -83,6 +102,8 @@ sed -e "s|^TP_PROFILE=.*|TP_PROFILE=/etc/trackpilot/dds.xml|" \
     -e "s|^TP_VEHICLE_CONFIG=\([^/].*\)|TP_VEHICLE_CONFIG=$prefix/deploy/\1|" \
     -e "s|^TP_PARAMS=\([^/].*\)|TP_PARAMS=$prefix/deploy/\1|" \
     "$top/deploy/hosts/$host/host.env" >"$tmp/host.env"
+[ $insecure -eq 0 ] || printf '%s\n' "# install.sh --insecure: no DDS Security (every Health warns)" \
+  "TP_INSECURE=1" >>"$tmp/host.env"
 if [ -f "$etc/host.env" ]; then
   installed_host="$(sed -n 's/^TP_HOST=//p' "$etc/host.env")"
   if [ "$installed_host" != "$host" ]; then
@@ -110,9 +131,29 @@ say "DDS profile: this host $self_ip, peer $peer_ip (from $etc/host.env)"
 for u in "${units[@]}" "trackpilot-$host"; do
   f="$here/$u.service"
   [ -f "$f" ] || f="$here/$u.target"
-  sed "s|/opt/trackpilot|$prefix|g" "$f" >"$tmp/$(basename "$f")"
+  if [ $insecure -eq 1 ]; then
+    sed -e "s|/opt/trackpilot|$prefix|g" -e '/^LoadCredential=/d' "$f" >"$tmp/$(basename "$f")"
+  else
+    sed "s|/opt/trackpilot|$prefix|g" "$f" >"$tmp/$(basename "$f")"
+  fi
   put "$tmp/$(basename "$f")" "$root/etc/systemd/system/$(basename "$f")" 644
 done
+
+# DDS Security enclaves: root-only; systemd reads them as root and hands each service its own.
+keys="$root/etc/trackpilot/keys"
+if [ -n "$keystore" ]; then
+  install -d -m 700 "$keys" "$keys/enclaves" "$keys/enclaves/$host"
+  for e in "$keystore/enclaves/$host"/*/; do
+    name="$(basename "$e")"
+    install -d -m 700 "$keys/enclaves/$host/$name"
+    for f in identity_ca.cert.pem permissions_ca.cert.pem governance.p7s cert.pem key.pem permissions.p7s; do
+      put "$e/$f" "$keys/enclaves/$host/$name/$f" 600
+    done
+  done
+elif [ $insecure -eq 0 ] && [ ! -d "$keys/enclaves/$host" ]; then
+  say "WARNING: no DDS Security enclaves in $keys/enclaves/$host: the services will not start" \
+      "until you run install.sh $host --keystore KS (tp-keys init KS) or install --insecure"
+fi
 
 if [ -n "$root" ]; then
   say "installed under $root: no user created, systemctl not run"

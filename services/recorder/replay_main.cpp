@@ -20,6 +20,7 @@
 #include <stdexcept>
 
 #include "bus/bus.hpp"
+#include "bus/service.hpp"
 #include "cli/cli.hpp"
 #include "recorder/replay.hpp"
 #include "recorder/tool_main.hpp"
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--participant-profile", bus_opt.participant_profile,
                  "participant profile name in the XML file");
+  tp::bus::add_security_options(app, bus_opt.security, bus_opt.name);
   // --help and --version are 0; every usage error is 2 (CLI11's own codes are 105-109).
   TP_CLI_PARSE(app, argc, argv);
   const std::string refused = tp::recorder::check_replay_domain(
@@ -110,7 +112,14 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   return tp::recorder::run_tool("tp-replay", [&] {
-    tp::bus::Bus bus(bus_opt);
+    std::unique_ptr<tp::bus::Bus> bus_ptr;
+    try {
+      bus_ptr = std::make_unique<tp::bus::Bus>(bus_opt);
+    } catch (const tp::bus::SecurityConfigError& e) {
+      std::cerr << "tp-replay: " << e.what() << "\n";
+      return 2;
+    }
+    tp::bus::Bus& bus = *bus_ptr;
     tp::recorder::Replayer replayer(bus, *bag, opt, std::cerr);
     std::cerr << "tp-replay: replaying " << bag_path << " (" << bag->message_count()
               << " msgs) onto domain " << bus_opt.domain_id << " at rate " << opt.rate

@@ -128,12 +128,22 @@ std::string Rig::mission_file() const {
 
 std::vector<std::string> Rig::vehicle_args() const {
   const std::string d = tp::systest::source_dir() + "/deploy";
-  return {"--domain",     std::to_string(domain_),
-          "--profile",    d + (o_.two_hosts ? "/dds/vehicle.xml" : "/dds/trackpilot.xml"),
-          "--config",     d + "/config/vehicle.yaml",
-          "--config",     d + "/config/sim.yaml",
-          "--vehicle-id", o_.vehicle_id,
-          "--clock",      "system"};
+  std::vector<std::string> a{"--domain",     std::to_string(domain_),
+                             "--profile",    d + (o_.two_hosts ? "/dds/vehicle.xml" : "/dds/trackpilot.xml"),
+                             "--config",     d + "/config/vehicle.yaml",
+                             "--config",     d + "/config/sim.yaml",
+                             "--vehicle-id", o_.vehicle_id,
+                             "--clock",      "system"};
+  // The failsafes are tested without DDS Security: they must hold against a participant that
+  // got onto the bus anyway (the forged-input rows need one). tests/security runs secured.
+  if (o_.two_hosts) a.push_back("--insecure");
+  return a;
+}
+
+bool Rig::healthy(const std::string& state, const std::string& error) {
+  // --insecure is a standing WARN that replaces only OK (bus/service.hpp, HealthReporter).
+  return state == "ok" ||
+         (state == "warn" && error.find("WITHOUT DDS Security") != std::string::npos);
 }
 
 std::vector<std::string> Rig::host_cmd(tp::netns_test::Host h,
@@ -191,11 +201,11 @@ bool Rig::wait_ready(std::chrono::seconds limit, double settle_s) {
   long long valid_since = -1;
   return wait_for(
       [&](const Observations& o) {
-        std::map<std::string, std::string> last;
-        for (const auto& h : o.health) last[h.service] = h.state;
+        std::map<std::string, bool> last;
+        for (const auto& h : o.health) last[h.service] = healthy(h.state, h.error);
         for (const char* n : kServices) {
           if (o_.without.count(n)) continue;
-          if (last[n] != "ok") return false;
+          if (!last[n]) return false;
         }
         if (o.nav.empty() || !o.nav.back().valid) {
           valid_since = -1;
@@ -215,7 +225,8 @@ std::unique_ptr<Process> Rig::station(const std::vector<std::string>& args,
   if (o_.two_hosts) {
     for (const auto& a : std::vector<std::string>{
              "--domain", "0", "--profile", d + "/dds/surface.xml", "--config",
-             d + "/hosts/surface/params.yaml", "--vehicle-id", o_.vehicle_id, "--clock", "system"})
+             d + "/hosts/surface/params.yaml", "--vehicle-id", o_.vehicle_id, "--clock", "system",
+             "--insecure"})
       argv.push_back(a);
   } else {
     for (const auto& a : vehicle_args()) argv.push_back(a);

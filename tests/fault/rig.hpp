@@ -93,6 +93,9 @@ struct RigOptions {
 
 class Rig {
  public:
+  /// A Health state of a service that is otherwise fine ("ok", or the standing warning of a
+  /// bus run --insecure).
+  static bool healthy(const std::string& state, const std::string& error);
   /// Skips (GTEST_SKIP in the caller) when `skip_reason()` is set after construction.
   Rig(const std::string& test_name, RigOptions o);
   ~Rig();

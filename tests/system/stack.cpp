@@ -97,8 +97,9 @@ void Process::kill_now() {
 }
 
 Stack::Stack(const std::string& test_name, const std::string& start_mission, double rtf,
-             const std::vector<std::string>& extra_sets, bool with_vision)
-    : with_vision_(with_vision) {
+             const std::vector<std::string>& extra_sets, bool with_vision,
+             const std::string& keystore)
+    : with_vision_(with_vision), keystore_(keystore) {
   // A unique domain per test and process: other DDS traffic may share the machine.
   domain_ = 20 + (getpid() * 7 + g_counter++ * 13) % 200;
   dir_ = std::filesystem::temp_directory_path().string() + "/tp-systest-" + test_name + "-" +
@@ -110,6 +111,7 @@ Stack::Stack(const std::string& test_name, const std::string& start_mission, dou
     std::vector<std::string> argv{bin + "/" + exe};
     for (const auto& a : common_args()) argv.push_back(a);
     for (const auto& a : extra) argv.push_back(a);
+    for (const auto& a : security_args("vehicle/" + name)) argv.push_back(a);
     for (const auto& s : extra_sets) {
       argv.push_back("--set");
       argv.push_back(s);
@@ -143,10 +145,16 @@ std::vector<std::string> Stack::common_args() const {
   return a;
 }
 
+std::vector<std::string> Stack::security_args(const std::string& identity) const {
+  if (keystore_.empty()) return {};
+  return {"--keystore", keystore_, "--identity", identity};
+}
+
 int Stack::station(const std::vector<std::string>& args, std::chrono::seconds timeout) {
   std::vector<std::string> argv{bin_dir() + "/tp-station"};
   for (const auto& a : args) argv.push_back(a);
   for (const auto& a : common_args()) argv.push_back(a);
+  for (const auto& a : security_args("surface/station")) argv.push_back(a);
   Process p("station", argv, dir_ + "/station.log");
   const auto rc = p.wait(timeout);
   if (!rc) {

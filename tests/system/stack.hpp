@@ -58,8 +58,11 @@ class Stack {
  public:
   /// `start_mission` places the plant at that mission's start pose. `with_vision`: also the
   /// simulated camera and tp-vision, with deploy/config/sim_vision.yaml (vision in the loop).
+  /// `keystore`: a DDS Security keystore (tp-keys init with deploy/security/deployment.yaml):
+  /// each process then runs as its enclave, vehicle/NAME (the station surface/station).
   Stack(const std::string& test_name, const std::string& start_mission, double rtf,
-        const std::vector<std::string>& extra_sets = {}, bool with_vision = false);
+        const std::vector<std::string>& extra_sets = {}, bool with_vision = false,
+        const std::string& keystore = "");
   int domain() const { return domain_; }
   const std::string& dir() const { return dir_; }
   /// Common options every process gets (domain, profile, configs, vehicle id).
@@ -67,6 +70,8 @@ class Stack {
   Process& proc(const std::string& name) { return *procs_.at(name); }
   /// Runs tp-station with `args` (after the common options) and waits; returns its exit code.
   int station(const std::vector<std::string>& args, std::chrono::seconds timeout);
+  /// --keystore and --identity for enclave `identity` (empty without a keystore).
+  std::vector<std::string> security_args(const std::string& identity) const;
   /// Names of processes that are not running any more.
   std::vector<std::string> dead();
   /// Last `lines` lines of a process log, for failure messages.
@@ -75,6 +80,7 @@ class Stack {
  private:
   int domain_;
   bool with_vision_ = false;
+  std::string keystore_;
   std::string dir_;
   std::map<std::string, std::unique_ptr<Process>> procs_;
 };

@@ -136,3 +136,17 @@ TEST(DeployProfiles, RenderedProfileCarriesOtherAddresses) {
                           "> /dev/null 2>&1";
   EXPECT_NE(std::system(bad.c_str()), 0);
 }
+
+// The two-host profiles are secure by default (README "DDS Security"); the one-host simulation
+// profile is not (a keystore makes it secure: tests/security).
+TEST(DeployProfiles, HostProfilesRequireDdsSecurityAsTheirHost) {
+  for (const char* host : {"vehicle", "surface"}) {
+    const std::string xml = read(std::string(host) + ".xml");
+    EXPECT_NE(xml.find("<name>tp.security</name><value>required</value>"), std::string::npos)
+        << host;
+    EXPECT_NE(xml.find("<name>tp.security.host</name><value>" + std::string(host) + "</value>"),
+              std::string::npos)
+        << host;
+  }
+  EXPECT_EQ(read("trackpilot.xml").find("tp.security"), std::string::npos);
+}

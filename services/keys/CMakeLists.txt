@@ -1,0 +1,2 @@
+add_executable(tp-keys main.cpp)
+target_link_libraries(tp-keys PRIVATE tp_security tp_cli CLI11::CLI11)

@@ -59,8 +59,8 @@ struct SecurityOptions {
 /// What a Bus runs as: shown in every Health sample.
 struct SecurityStatus {
   bool secured = false;
-  std::string identity;      ///< HOST/NAME, or empty when not secured
-  std::string subject;       ///< the certificate's subject
+  std::string identity;          ///< HOST/NAME, or empty when not secured
+  std::string subject;           ///< the certificate's subject
   std::int64_t not_after_s = 0;  ///< end of the certificate's validity [s since epoch, UTC]
   /// Non-empty when running without the security the profile asks for (--insecure).
   std::string warning;

@@ -1,16 +1,17 @@
 // The bus's side of DDS Security: which enclave a participant runs as, and the builtin plugins'
 // properties for it (OMG DDS Security 1.1, section 9; Fast DDS "Security" documentation).
-#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
+#include <fastdds/dds/log/Log.hpp>
 
+#include <algorithm>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 #include <map>
 #include <mutex>
 #include <set>
-#include <algorithm>
+#include <sstream>
 
 #include "bus/bus.hpp"
 #include "security/keystore.hpp"
@@ -55,8 +56,7 @@ SecurityStatus configure_security(const SecurityOptions& options, const std::str
   // as in an enclave, in a private folder only this process can read).
   std::string enclave_dir;
   if (const char* cred = std::getenv("CREDENTIALS_DIRECTORY");
-      keystore.empty() && cred && *cred &&
-      std::filesystem::exists(std::string(cred) + "/cert.pem"))
+      keystore.empty() && cred && *cred && std::filesystem::exists(std::string(cred) + "/cert.pem"))
     enclave_dir = cred;
   if (keystore.empty() && enclave_dir.empty()) {
     if (required)
@@ -79,7 +79,7 @@ SecurityStatus configure_security(const SecurityOptions& options, const std::str
   if (!enclave_dir.empty()) files = security::enclave_files_in(enclave_dir);
   security::EnclaveStatus enclave;
   try {
-    enclave = security::check_enclave(files);
+    enclave = security::check_enclave(files, std::time(nullptr));
   } catch (const security::PkiError& e) {
     throw SecurityConfigError("DDS Security identity " + identity + ": " + e.what() +
                               (enclave_dir.empty() ? " (tp-keys list " + keystore + ")" : ""));
@@ -124,7 +124,8 @@ void SecurityEvents::add(const std::string& text) {
   events_.push_back(text);
   ++total_;
   if (events_.size() > 64) events_.erase(events_.begin(), events_.begin() + 32);
-  if (std::find(printed_.begin(), printed_.end(), text) == printed_.end() && printed_.size() < 256) {
+  if (std::find(printed_.begin(), printed_.end(), text) == printed_.end() &&
+      printed_.size() < 256) {
     printed_.push_back(text);
     std::cerr << program_ << ": DDS Security: " << text << std::endl;
   }
@@ -194,8 +195,8 @@ std::string property_of(const eprosima::fastrtps::rtps::Token& token, const std:
 
 class SecurityListener : public dds::DomainParticipantListener {
  public:
-  void on_participant_discovery(dds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+  void on_participant_discovery(
+      dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     if (info.status != eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT)
       return;
     std::ostringstream g;
@@ -209,16 +210,16 @@ class SecurityListener : public dds::DomainParticipantListener {
     std::lock_guard<std::mutex> lk(m_);
     claims_[g.str()] = who;
   }
-  void onParticipantAuthentication(dds::DomainParticipant*,
-                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info)
-      override {
+  void onParticipantAuthentication(
+      dds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
     std::ostringstream g;
     g << info.guid;
     std::string who;
     {
       std::lock_guard<std::mutex> lk(m_);
-      if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::
-                             AUTHORIZED_PARTICIPANT) {
+      if (info.status ==
+          eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) {
         refused_.erase(g.str());
         return;
       }

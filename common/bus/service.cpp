@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -35,8 +36,9 @@ std::string security_line(const SecurityStatus& s) {
 }  // namespace
 
 void add_security_options(CLI::App& app, SecurityOptions& options, const std::string& name) {
-  app.add_option("--keystore", options.keystore,
-                 "DDS Security keystore (tp-keys init; default: the profile's tp.security.keystore)")
+  app.add_option(
+         "--keystore", options.keystore,
+         "DDS Security keystore (tp-keys init; default: the profile's tp.security.keystore)")
       ->check(CLI::ExistingDirectory);
   app.add_option("--identity", options.identity,
                  "DDS Security identity HOST/NAME (default: the profile's host / " + name + ")");
@@ -115,6 +117,12 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
     std::cerr << spec.name << ": running on domain " << bus_opt.domain_id << " as vehicle '"
               << bus_opt.vehicle_id << "' (clock: " << clock_kind << "; "
               << security_line(bus.security()) << ")\n";
+    if (const auto& sec = bus.security(); sec.secured) {
+      const double days = static_cast<double>(sec.not_after_s - std::time(nullptr)) / 86400.0;
+      if (days <= HealthReporter::kExpiryWarningDays)
+        std::cerr << spec.name << ": WARNING: the DDS Security certificate of " << sec.identity
+                  << " expires in " << static_cast<int>(days) << " days (tp-keys renew)\n";
+    }
     body(ctx);
     std::cerr << spec.name << ": stopped\n";
   } catch (const SecurityConfigError& e) {
@@ -166,7 +174,8 @@ void HealthReporter::step(time::Nanos now) {
   // A refused participant or permission is news for the operator: shown as a WARN (held).
   std::string refused;
   for (auto& e : SecurityEvents::instance().since(security_seen_)) refused = std::move(e);
-  if (!refused.empty() && wanted_state_ != msg::HEALTH_ERROR && wanted_state_ != msg::HEALTH_STOPPED) {
+  if (!refused.empty() && wanted_state_ != msg::HEALTH_ERROR &&
+      wanted_state_ != msg::HEALTH_STOPPED) {
     wanted_state_ = msg::HEALTH_WARN;
     wanted_error_ = ("DDS Security: " + refused).substr(0, 255);
   }

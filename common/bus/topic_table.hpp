@@ -23,9 +23,10 @@ inline constexpr const char* kFusion = "fusion";      // odometry + fix fusion
 inline constexpr const char* kGuidance = "guidance";  // LOS guidance, mission state
 inline constexpr const char* kControl = "control";    // track-speed control
 inline constexpr const char* kStation = "station";    // the surface station (operator)
-inline constexpr const char* kRecorder = "recorder";  // reads everything, writes nothing
-inline constexpr const char* kReplay = "replay";      // writes recorded data into simulation domains
-inline constexpr const char* kObserver = "observer";  // monitoring tools: reads status, nothing else
+inline constexpr const char* kRecorder = "recorder";  // reads everything, writes its Health
+inline constexpr const char* kReplay = "replay";  // writes recorded data into simulation domains
+inline constexpr const char* kObserver =
+    "observer";  // monitoring tools: reads status, nothing else
 }  // namespace role
 
 /// Every role, in a fixed order.
@@ -36,8 +37,8 @@ bool is_role(std::string_view name);
 bool simulation_only_role(std::string_view role);
 
 struct TopicEntry {
-  std::string name;       ///< topic::k*
-  std::string qos_class;  ///< qos::k*
+  std::string name;                  ///< topic::k*
+  std::string qos_class;             ///< qos::k*
   std::vector<std::string> writers;  ///< roles that may publish it
   std::vector<std::string> readers;  ///< roles that may subscribe to it (the recorder reads all)
   bool simulation_only = false;      ///< written only by simulation roles

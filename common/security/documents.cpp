@@ -21,19 +21,28 @@ namespace {
 
 bool plain_name(const std::string& s) {
   return !s.empty() && s.size() <= 40 && std::all_of(s.begin(), s.end(), [](char c) {
-           return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
-         });
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+  });
 }
 
 std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -68,7 +77,8 @@ bool DomainSet::contains(int domain) const {
 std::string DomainSet::text() const {
   std::string out;
   for (const auto& [lo, hi] : ranges)
-    out += (out.empty() ? "" : ",") + std::to_string(lo) + (lo == hi ? "" : "-" + std::to_string(hi));
+    out +=
+        (out.empty() ? "" : ",") + std::to_string(lo) + (lo == hi ? "" : "-" + std::to_string(hi));
   return out;
 }
 
@@ -169,7 +179,8 @@ Deployment parse_deployment(const std::string& yaml_text, const std::string& whe
         } else if (e.IsMap()) {
           for (const auto& kv : e) {
             const auto k = kv.first.as<std::string>();
-            if (k != "name" && k != "role") bad(where, "hosts." + host + ": unknown key '" + k + "'");
+            if (k != "name" && k != "role")
+              bad(where, "hosts." + host + ": unknown key '" + k + "'");
           }
           id.name = e["name"] ? e["name"].as<std::string>() : "";
           id.role = e["role"] ? e["role"].as<std::string>() : id.name;
@@ -229,8 +240,11 @@ std::string identity_subject(const Deployment& d, const Identity& id) {
 
 Protection protection_of(const std::string& qos_class) {
   namespace q = bus::qos;
-  // metadata: the RTPS submessage (writer, sequence number, heartbeats); SIGN authenticates it.
-  // data: the payload; ENCRYPT is AES-GCM, which authenticates as well as hides it.
+  // metadata: the RTPS submessage, payload included; SIGN puts a GMAC over all of it, so a
+  // signed submessage authenticates the sample. data: the payload alone; ENCRYPT is AES-GCM,
+  // which hides and authenticates it. Not data SIGN: in Fast DDS 2.9.1 every payload-signed
+  // sample fails to decode at the reader ("Error decoding encoded payload", measured on the
+  // clock topic: no service ever got the time), while submessage signing works.
   if (qos_class == q::kCommands || qos_class == q::kMission)
     return {"SIGN", "ENCRYPT", "who may drive: confidential and authenticated"};
   if (qos_class == q::kState || qos_class == q::kDiagnostics)
@@ -238,9 +252,11 @@ Protection protection_of(const std::string& qos_class) {
   if (qos_class == q::kSensors)
     return {"SIGN", "ENCRYPT", "pose fixes and odometry give the vehicle's position away"};
   if (qos_class == q::kClock)
-    return {"SIGN", "SIGN", "simulation time: authentic, nothing to hide"};
+    return {"SIGN", "NONE", "simulation time: authenticated (signed submessage), nothing to hide"};
   if (qos_class == q::kFrames)
-    return {"SIGN", "SIGN", "camera frames: authentic; images of the tag field hide no figure"};
+    return {"SIGN", "NONE",
+            "camera frames: authenticated (signed submessage); images of the tag field hide no "
+            "figure, and encrypting 1 MiB frames costs the most"};
   return {"SIGN", "ENCRYPT", "default"};
 }
 
@@ -274,7 +290,7 @@ std::string governance_xml(const Deployment& d) {
   };
   for (const auto& t : bus::topic_table()) rule(t.name, protection_of(t.qos_class));
   // Everything else (Fast DDS's statistics topics): access-controlled and signed.
-  rule("*", {"SIGN", "SIGN", "any other topic (Fast DDS statistics): access-controlled, signed"});
+  rule("*", {"SIGN", "NONE", "any other topic (Fast DDS statistics): access-controlled, signed"});
   o << "      </topic_access_rules>\n"
     << "    </domain_rule>\n"
     << "  </domain_access_rules>\n"
@@ -310,7 +326,8 @@ std::string permissions_xml(const Deployment& d, const Identity& id, std::time_t
        "xsi:noNamespaceSchemaLocation=\"omg_shared_ca_permissions.xsd\">\n"
     << "  <permissions>\n"
     << "    <grant name=\"" << xml_escape(id.name + "." + id.host) << "\">\n"
-    << "      <subject_name>" << xml_escape(identity_subject(d, id)) << "</subject_name>\n"
+    << "      <subject_name>" << xml_escape(identity_subject(d, id))
+    << "</subject_name>\n"
     // Fast DDS 2.9 reads these dates as local time (mktime): a day either side keeps a host
     // in any time zone inside them while the certificate, which is checked too, is valid.
     << "      <validity>\n"

@@ -33,8 +33,8 @@ struct Identity {
 };
 
 struct Deployment {
-  std::string name = "trackpilot";  ///< the certificates' organisation (O=)
-  DomainSet production{{{0, 0}}};   ///< the vehicle's domains: no simulation role joins them
+  std::string name = "trackpilot";   ///< the certificates' organisation (O=)
+  DomainSet production{{{0, 0}}};    ///< the vehicle's domains: no simulation role joins them
   DomainSet simulation{{{1, 232}}};  ///< domains of simulated and replayed runs
   int validity_days = 365;           ///< identity certificates and permissions documents
   int ca_validity_days = 3650;

@@ -45,19 +45,27 @@ EnclaveFiles enclave_files_in(const std::string& dir) {
   return f;
 }
 
-EnclaveStatus check_enclave(const EnclaveFiles& f) {
-  for (const auto* p : {&f.identity_ca, &f.permissions_ca, &f.governance, &f.cert, &f.key,
-                        &f.permissions})
-    if (!is_file(*p)) throw PkiError("enclave " + f.dir + ": missing " + fs::path(*p).filename().string());
+EnclaveStatus check_enclave(const EnclaveFiles& f, std::time_t now) {
+  for (const auto* p :
+       {&f.identity_ca, &f.permissions_ca, &f.governance, &f.cert, &f.key, &f.permissions})
+    if (!is_file(*p))
+      throw PkiError("enclave " + f.dir + ": missing " + fs::path(*p).filename().string());
   const auto cert = cert_from_pem(read_text(f.cert));
   const auto ca = cert_from_pem(read_text(f.identity_ca));
   const auto info = cert_info(cert.get());
-  // Signature and chain only (validity is Fast DDS's to judge, and Health reports the dates).
   try {
-    verify_cert(cert.get(), ca.get(), info.not_before + 1);
+    verify_cert_chain(cert.get(), ca.get(), 0, false);
   } catch (const PkiError& e) {
     throw PkiError(f.cert + ": not issued by " + f.identity_ca + ": " + e.what());
   }
+  // A certificate out of its validity is refused by DDS Security with a bare "initialization
+  // error": say which dates.
+  if (now != 0 && now > info.not_after)
+    throw PkiError(f.cert + " (" + info.subject + ") expired on " + iso_utc(info.not_after) +
+                   "Z (tp-keys renew)");
+  if (now != 0 && now < info.not_before)
+    throw PkiError(f.cert + " (" + info.subject + ") is not valid before " +
+                   iso_utc(info.not_before) + "Z");
   return {info.subject, info.not_before, info.not_after};
 }
 
@@ -68,7 +76,8 @@ bool Keystore::exists() const {
 }
 
 Deployment Keystore::deployment() const {
-  if (!exists()) throw PkiError(root_ + " is not a keystore (no deployment.yaml; run tp-keys init)");
+  if (!exists())
+    throw PkiError(root_ + " is not a keystore (no deployment.yaml; run tp-keys init)");
   return load_deployment(root_ + "/deployment.yaml");
 }
 
@@ -90,7 +99,8 @@ void Keystore::init(const Deployment& d, std::time_t now) {
   make_dir(root_ + "/public", false);
   make_dir(root_ + "/private", true);
   make_dir(root_ + "/enclaves", false);
-  if (!is_file(priv("identity_ca.key.pem"))) make_ca("identity_ca", d.name + " identity CA", d, now);
+  if (!is_file(priv("identity_ca.key.pem")))
+    make_ca("identity_ca", d.name + " identity CA", d, now);
   if (!is_file(priv("permissions_ca.key.pem")))
     make_ca("permissions_ca", d.name + " permissions CA", d, now);
   // Identities already in this keystore stay; new ones from `d` are added.
@@ -156,7 +166,8 @@ void Keystore::add(const Identity& id, std::time_t now, std::time_t not_before,
   if (d.find(id.id())) throw PkiError("identity " + id.id() + " exists (renew it instead)");
   if (not_before == 0) not_before = now - 60;
   if (not_after == 0) not_after = not_before + d.validity_days * kDay;
-  if (not_after <= not_before) throw PkiError("identity " + id.id() + ": validity ends before it starts");
+  if (not_after <= not_before)
+    throw PkiError("identity " + id.id() + ": validity ends before it starts");
   d.identities.push_back(id);
   save(d);
   issue(d, id, not_before, not_after);
@@ -200,8 +211,8 @@ std::vector<Keystore::Expiry> Keystore::expiries() const {
   std::vector<Expiry> out;
   for (const char* ca : {"identity_ca", "permissions_ca"}) {
     const auto info = cert_info(cert_from_pem(read_text(pub(std::string(ca) + ".cert.pem"))).get());
-    out.push_back({std::string(ca) == "identity_ca" ? "identity CA" : "permissions CA",
-                   info.not_after});
+    out.push_back(
+        {std::string(ca) == "identity_ca" ? "identity CA" : "permissions CA", info.not_after});
   }
   for (const auto& id : d.identities) {
     const auto f = enclave_files(root_, id.id());

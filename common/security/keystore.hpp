@@ -36,13 +36,14 @@ EnclaveFiles enclave_files(const std::string& keystore, const std::string& ident
 /// The same files directly in `dir` (an enclave handed over by systemd's LoadCredential=).
 EnclaveFiles enclave_files_in(const std::string& dir);
 
-/// Checks that every file of an enclave exists and that its certificate is issued by its
-/// identity CA; returns the certificate's details. Throws PkiError naming the file and problem.
+/// Checks that every file of an enclave exists, that its certificate is issued by its identity
+/// CA and (when `now` is not 0) valid at `now`; returns the certificate's details. Throws
+/// PkiError naming the file and problem.
 struct EnclaveStatus {
   std::string subject;
   std::time_t not_before = 0, not_after = 0;
 };
-EnclaveStatus check_enclave(const EnclaveFiles& files);
+EnclaveStatus check_enclave(const EnclaveFiles& files, std::time_t now = 0);
 
 class Keystore {
  public:

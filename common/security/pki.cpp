@@ -252,12 +252,19 @@ std::string smime_verify(const std::string& smime, const x509_st* ca) {
 }
 
 void verify_cert(const x509_st* cert, const x509_st* ca, std::time_t at) {
+  verify_cert_chain(cert, ca, at, true);
+}
+
+void verify_cert_chain(const x509_st* cert, const x509_st* ca, std::time_t at, bool check_time) {
   std::unique_ptr<X509_STORE, StoreFree> store(X509_STORE_new());
   std::unique_ptr<X509_STORE_CTX, StoreCtxFree> ctx(X509_STORE_CTX_new());
   if (!store || !ctx || X509_STORE_add_cert(store.get(), const_cast<X509*>(ca)) != 1 ||
       X509_STORE_CTX_init(ctx.get(), store.get(), const_cast<X509*>(cert), nullptr) != 1)
     fail("X509_STORE_CTX_init");
-  X509_STORE_CTX_set_time(ctx.get(), 0, at);
+  if (check_time)
+    X509_STORE_CTX_set_time(ctx.get(), 0, at);
+  else
+    X509_STORE_CTX_set_flags(ctx.get(), X509_V_FLAG_NO_CHECK_TIME);
   if (X509_verify_cert(ctx.get()) != 1)
     throw PkiError(X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get())));
 }

@@ -69,6 +69,8 @@ std::string smime_verify(const std::string& smime, const x509_st* ca);
 
 /// Verifies that `cert` was issued by `ca` and is valid at `at` (throws PkiError naming why not).
 void verify_cert(const x509_st* cert, const x509_st* ca, std::time_t at);
+/// As verify_cert; with `check_time` false only the signature and the chain are checked.
+void verify_cert_chain(const x509_st* cert, const x509_st* ca, std::time_t at, bool check_time);
 
 /// RFC 2253 subject of `cert` ("CN=...,O=...", most specific first), the form Fast DDS's
 /// permissions documents compare (<subject_name>); the same string cert_info().subject gives.

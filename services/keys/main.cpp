@@ -56,8 +56,7 @@ void print_list(const sec::Keystore& ks) {
     for (const auto& t : tp::bus::topics_written_by(id.role)) std::cout << " " << t;
     std::cout << "\n      reads: ";
     for (const auto& t : tp::bus::topics_read_by(id.role)) std::cout << " " << t;
-    std::cout << (tp::bus::simulation_only_role(id.role) ? "\n      (simulation domains only)"
-                                                         : "")
+    std::cout << (tp::bus::simulation_only_role(id.role) ? "\n      (simulation domains only)" : "")
               << "\n";
   }
 }
@@ -65,45 +64,58 @@ void print_list(const sec::Keystore& ks) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"tp-keys: DDS Security keystore of a trackpilot deployment (CAs, identities, "
-               "governance, permissions)"};
+  CLI::App app{
+      "tp-keys: DDS Security keystore of a trackpilot deployment (CAs, identities, "
+      "governance, permissions)"};
   app.require_subcommand(1);
   std::string keystore, deployment, identity, role, valid_from, valid_until;
   std::vector<std::string> ids;
   int days = 0;
 
-  auto* init = app.add_subcommand("init", "create the CAs, governance and every identity of a deployment");
+  auto* init =
+      app.add_subcommand("init", "create the CAs, governance and every identity of a deployment");
   init->add_option("keystore", keystore, "keystore folder (created)")->required();
   init->add_option("--deployment", deployment, "deployment description (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
 
   auto* add = app.add_subcommand("add", "add one identity");
-  add->add_option("keystore", keystore, "keystore folder")->required()->check(CLI::ExistingDirectory);
+  add->add_option("keystore", keystore, "keystore folder")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   add->add_option("identity", identity, "HOST/NAME, e.g. vehicle/control_standby")->required();
   add->add_option("--role", role, "its role (default: NAME)");
   add->add_option("--valid-from", valid_from, "start of validity, YYYY-MM-DD[THH:MM:SS] UTC");
   add->add_option("--valid-until", valid_until, "end of validity, YYYY-MM-DD[THH:MM:SS] UTC");
 
   auto* renew = app.add_subcommand("renew", "new keys, certificates and permissions");
-  renew->add_option("keystore", keystore, "keystore folder")->required()->check(CLI::ExistingDirectory);
+  renew->add_option("keystore", keystore, "keystore folder")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   renew->add_option("identity", ids, "HOST/NAME (default: every identity)");
   renew->add_option("--days", days, "validity in days (default: the deployment's)")
       ->check(CLI::Range(1, 3650));
 
   auto* revoke = app.add_subcommand(
       "revoke", "remove an identity: new permissions CA, every other permissions re-signed");
-  revoke->add_option("keystore", keystore, "keystore folder")->required()->check(CLI::ExistingDirectory);
+  revoke->add_option("keystore", keystore, "keystore folder")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   revoke->add_option("identity", identity, "HOST/NAME")->required();
 
   auto* expiring = app.add_subcommand(
       "expiring", "list what expires within --days (exit status 1 when anything does)");
-  expiring->add_option("keystore", keystore, "keystore folder")->required()->check(CLI::ExistingDirectory);
+  expiring->add_option("keystore", keystore, "keystore folder")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   days = 30;
   expiring->add_option("--days", days, "window in days (default 30)")->check(CLI::Range(0, 36500));
 
-  auto* list = app.add_subcommand("list", "identities, roles, validity and what each may write and read");
-  list->add_option("keystore", keystore, "keystore folder")->required()->check(CLI::ExistingDirectory);
+  auto* list =
+      app.add_subcommand("list", "identities, roles, validity and what each may write and read");
+  list->add_option("keystore", keystore, "keystore folder")
+      ->required()
+      ->check(CLI::ExistingDirectory);
 
   TP_CLI_PARSE(app, argc, argv);
   const std::time_t now = std::time(nullptr);
@@ -112,7 +124,8 @@ int main(int argc, char** argv) {
     if (*init) {
       const auto d = sec::load_deployment(deployment);
       ks.init(d, now);
-      std::cout << "tp-keys: keystore " << keystore << " holds " << ks.deployment().identities.size()
+      std::cout << "tp-keys: keystore " << keystore << " holds "
+                << ks.deployment().identities.size()
                 << " identities; copy enclaves/HOST/ to each host (deploy/systemd/install.sh "
                    "--keystore), keep private/ here\n";
     } else if (*add) {
@@ -123,7 +136,10 @@ int main(int argc, char** argv) {
       std::cout << "tp-keys: added " << id.id() << " (role " << id.role << ")\n";
     } else if (*renew) {
       ks.renew(ids, now, days);
-      std::cout << "tp-keys: renewed " << (ids.empty() ? std::string("every identity") : std::to_string(ids.size()) + " identities") << "\n";
+      std::cout << "tp-keys: renewed "
+                << (ids.empty() ? std::string("every identity")
+                                : std::to_string(ids.size()) + " identities")
+                << "\n";
     } else if (*revoke) {
       const auto hosts = ks.revoke(identity, now);
       std::cout << "tp-keys: revoked " << identity

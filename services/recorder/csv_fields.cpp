@@ -194,6 +194,8 @@ void visit(S& s, const msg::Health& m) {
   s("state", m.state());
   s("last_error", m.last_error());
   s("steps", m.steps());
+  s("identity", m.identity());
+  s("identity_expires_s", m.identity_expires_s());
 }
 template <class S>
 void visit(S& s, const msg::PlantTruth& m) {

@@ -128,12 +128,13 @@ std::string Rig::mission_file() const {
 
 std::vector<std::string> Rig::vehicle_args() const {
   const std::string d = tp::systest::source_dir() + "/deploy";
-  std::vector<std::string> a{"--domain",     std::to_string(domain_),
-                             "--profile",    d + (o_.two_hosts ? "/dds/vehicle.xml" : "/dds/trackpilot.xml"),
-                             "--config",     d + "/config/vehicle.yaml",
-                             "--config",     d + "/config/sim.yaml",
-                             "--vehicle-id", o_.vehicle_id,
-                             "--clock",      "system"};
+  std::vector<std::string> a{
+      "--domain",     std::to_string(domain_),
+      "--profile",    d + (o_.two_hosts ? "/dds/vehicle.xml" : "/dds/trackpilot.xml"),
+      "--config",     d + "/config/vehicle.yaml",
+      "--config",     d + "/config/sim.yaml",
+      "--vehicle-id", o_.vehicle_id,
+      "--clock",      "system"};
   // The failsafes are tested without DDS Security: they must hold against a participant that
   // got onto the bus anyway (the forged-input rows need one). tests/security runs secured.
   if (o_.two_hosts) a.push_back("--insecure");
@@ -223,10 +224,10 @@ std::unique_ptr<Process> Rig::station(const std::vector<std::string>& args,
   std::vector<std::string> argv{tp::systest::bin_dir() + "/tp-station"};
   argv.insert(argv.end(), args.begin(), args.end());
   if (o_.two_hosts) {
-    for (const auto& a : std::vector<std::string>{
-             "--domain", "0", "--profile", d + "/dds/surface.xml", "--config",
-             d + "/hosts/surface/params.yaml", "--vehicle-id", o_.vehicle_id, "--clock", "system",
-             "--insecure"})
+    for (const auto& a :
+         std::vector<std::string>{"--domain", "0", "--profile", d + "/dds/surface.xml", "--config",
+                                  d + "/hosts/surface/params.yaml", "--vehicle-id", o_.vehicle_id,
+                                  "--clock", "system", "--insecure"})
       argv.push_back(a);
   } else {
     for (const auto& a : vehicle_args()) argv.push_back(a);

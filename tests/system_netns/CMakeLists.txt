@@ -9,7 +9,7 @@ tp_add_gtest(NAME test_system_netns LABEL system TIMEOUT 300
              SOURCES test_system_netns.cpp netns.cpp ../system/stack.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_system_netns PRIVATE
                            TP_NETNS_TRUTH="$<TARGET_FILE:tp-netns-truth>")
-add_dependencies(test_system_netns tp-keys tp-plant tp-motor-io tp-fusion tp-guidance tp-control tp-station
+add_dependencies(test_system_netns tp-plant tp-motor-io tp-fusion tp-guidance tp-control tp-station
                  tp-netns-truth)
 # Seven processes on two cores and fixed namespace addresses: never beside another system test.
 set_tests_properties(test_system_netns PROPERTIES RUN_SERIAL TRUE)

@@ -70,40 +70,6 @@ std::string tail(const std::string& path, int lines = 12) {
   return out;
 }
 
-/// The two hosts run secured, as installed: a keystore made once per test process by tp-keys
-/// from deploy/security/deployment.yaml, with domain 0 (the deploy files' domain, alone in these
-/// namespaces) a simulation domain so the plant may stand in for the hardware. Every service
-/// finds it through TP_KEYSTORE and runs as HOST/SERVICE (TP_HOST from host.env).
-std::string test_keystore(const std::string& dir) {
-  static std::string ks;
-  if (!ks.empty()) return ks;
-  const std::string root = std::filesystem::temp_directory_path().string() + "/tp-netns-keys-" +
-                           std::to_string(getpid());
-  std::filesystem::create_directories(root);
-  std::string dep = slurp(source_dir() + "/deploy/security/deployment.yaml");
-  auto swap = [&](const std::string& from, const std::string& to) {
-    const auto at = dep.find(from);
-    if (at != std::string::npos) dep.replace(at, from.size(), to);
-    return at != std::string::npos;
-  };
-  if (!swap("production_domains: \"0\"", "production_domains: \"232\"") ||
-      !swap("simulation_domains: \"1-232\"", "simulation_domains: \"0-231\""))
-    return "";
-  std::ofstream(root + "/deployment.yaml") << dep;
-  std::string out;
-  const int rc = tp::netns_test::run_command(
-      {std::string(std::getenv("TP_BUILD_DIR") ? std::getenv("TP_BUILD_DIR") : "build") +
-           "/bin/tp-keys",
-       "init", root + "/ks", "--deployment", root + "/deployment.yaml"},
-      &out);
-  if (rc != 0) {
-    std::ofstream(dir + "/tp-keys.log") << out;
-    return "";
-  }
-  ks = root + "/ks";
-  return ks;
-}
-
 class AcrossHosts : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -120,9 +86,9 @@ class AcrossHosts : public ::testing::Test {
            std::to_string(getpid());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
-    const std::string ks = test_keystore(dir_);
-    ASSERT_FALSE(ks.empty()) << "tp-keys init failed: " << slurp(dir_ + "/tp-keys.log");
-    setenv("TP_KEYSTORE", ks.c_str(), 1);
+    // The host profiles require DDS Security; these tests fly the deployment's network paths
+    // without it, on purpose (tests/security flies them secured).
+    setenv("TP_INSECURE", "1", 1);
     try {
       net_ = std::make_unique<HostPair>(dir_);
     } catch (const tp::netns_test::SetupError& e) {
@@ -150,8 +116,7 @@ class AcrossHosts : public ::testing::Test {
     truth_ = std::make_unique<Child>(
         "truth",
         net_->on(Host::Vehicle, {TP_NETNS_TRUTH, "--domain", "0", "--profile",
-                                 source_dir() + "/deploy/dds/vehicle.xml", "--identity",
-                                 "observer/laptop", "--vehicle-id", "tp1",
+                                 source_dir() + "/deploy/dds/vehicle.xml", "--vehicle-id", "tp1",
                                  "--out", dir_ + "/truth.txt", "--health", dir_ + "/health.txt"}),
         dir_ + "/truth.log");
   }

@@ -46,8 +46,14 @@ int main(int argc, char** argv) {
       const auto states = health->take();
       for (const auto& m : states) {
         if (m.vehicle_id().to_string() != ctx.bus.vehicle_id()) continue;
+        // A service run without DDS Security on purpose (TP_INSECURE=1) warns all the time and
+        // is otherwise fine: "ok" here, so the tests' readiness checks keep their meaning.
+        const bool only_insecure =
+            m.state() == tp::msg::HEALTH_WARN &&
+            m.last_error().to_string().find("WITHOUT DDS Security") != std::string::npos;
         std::fprintf(h, "%lld %lld %s %s\n", wall, static_cast<long long>(m.hdr().stamp_ns()),
-                     m.service().to_string().c_str(), tp::bus::health_name(m.state()));
+                     m.service().to_string().c_str(),
+                     only_insecure ? "ok" : tp::bus::health_name(m.state()));
       }
       if (!states.empty()) std::fflush(h);
     }

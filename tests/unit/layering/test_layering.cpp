@@ -58,6 +58,9 @@ Scan forbidden_includes(const fs::path& root, const std::vector<fs::path>& allow
       std::smatch m;
       if (!std::regex_search(line, m, include_re)) continue;
       const std::string inc = m[1];
+      // The topic names and the topic table are plain C++ (checked below): the keystore tool
+      // derives permissions from them.
+      if (inc == "bus/topics.hpp" || inc == "bus/topic_table.hpp") continue;
       for (const auto& bad : forbidden) {
         if (inc.rfind(bad, 0) == 0) {
           scan.violations.push_back(it->path().string() + ":" + std::to_string(n) + ": " + inc);
@@ -140,6 +143,22 @@ TEST_F(Layering, AlgorithmLibrariesIncludeNoDdsOrGeneratedHeaders) {
   const Scan s = forbidden_includes(source_dir() / "common", {"bus"});
   EXPECT_GT(s.files, 20u) << "too few files scanned: wrong TP_SOURCE_DIR?";
   EXPECT_TRUE(s.violations.empty()) << "only common/bus may use DDS:\n" << join(s.violations);
+}
+
+TEST_F(Layering, TheTopicTableHeadersIncludeNoDds) {
+  for (const char* h : {"topics.hpp", "topic_table.hpp", "topic_table.cpp"}) {
+    std::ifstream f(source_dir() / "common" / "bus" / h);
+    ASSERT_TRUE(f.good()) << h;
+    static const std::regex include_re(R"(^\s*#\s*include\s*[<"]([^>"]+)[>"])");
+    std::string line;
+    while (std::getline(f, line)) {
+      std::smatch m;
+      if (!std::regex_search(line, m, include_re)) continue;
+      const std::string inc = m[1];
+      EXPECT_TRUE(inc.find('/') == std::string::npos || inc.rfind("bus/topic", 0) == 0)
+          << h << " includes " << inc;
+    }
+  }
 }
 
 TEST_F(Layering, PlantModelIncludesNoDdsOrGeneratedHeaders) {

@@ -97,10 +97,10 @@ TEST(Deployment, RefusesUnknownKeysRolesDuplicatesAndOverlaps) {
   EXPECT_THROW(sec::parse_deployment("hosts: {vehicle: [pilot]}\n", "r"), std::invalid_argument);
   EXPECT_THROW(sec::parse_deployment("hosts: {vehicle: [control, control]}\n", "d"),
                std::invalid_argument);
-  EXPECT_THROW(sec::parse_deployment(
-                   "production_domains: \"0-5\"\nsimulation_domains: \"5-9\"\nhosts: {v: [control]}\n",
-                   "o"),
-               std::invalid_argument);
+  EXPECT_THROW(
+      sec::parse_deployment(
+          "production_domains: \"0-5\"\nsimulation_domains: \"5-9\"\nhosts: {v: [control]}\n", "o"),
+      std::invalid_argument);
   try {
     sec::parse_deployment("hosts: {vehicle: [pilot]}\n", "dep.yaml");
     FAIL();
@@ -146,6 +146,8 @@ TEST_F(KeystoreTest, GovernanceRefusesUnauthenticatedParticipantsAndProtectsEver
   EXPECT_NE(g.find("<discovery_protection_kind>ENCRYPT<"), std::string::npos);
   EXPECT_NE(g.find("<liveliness_protection_kind>ENCRYPT<"), std::string::npos);
   EXPECT_NE(g.find("<rtps_protection_kind>SIGN<"), std::string::npos);
+  // Payload signing does not decode in Fast DDS 2.9.1 (documents.cpp): never used.
+  EXPECT_EQ(g.find("<data_protection_kind>SIGN<"), std::string::npos);
   for (const auto& e : tp::bus::topic_table())
     EXPECT_NE(g.find("<topic_expression>" + e.name + "</topic_expression>"), std::string::npos)
         << e.name;
@@ -166,18 +168,25 @@ TEST_F(KeystoreTest, PermissionsGiveEachRoleOnlyWhatItOwnsAndReads) {
     EXPECT_EQ(has(pub, t::kMissionCommand), id.role == "station") << id.id();
     EXPECT_EQ(has(pub, t::kTrackSpeedCommand), id.role == "control") << id.id();
     EXPECT_EQ(has(pub, t::kMotorDrive), id.role == "motor_io") << id.id();
-    if (id.role == "recorder" || id.role == "observer") EXPECT_TRUE(pub.empty()) << id.id();
-    if (id.role == "recorder")
+    if (id.role == "observer") {
+      EXPECT_TRUE(pub.empty()) << id.id();
+    }
+    if (id.role == "recorder") {  // its own Health (and Fast DDS statistics), nothing else
+      EXPECT_EQ(pub, (std::vector<std::string>{t::kHealth, tp::bus::kStatisticsTopicPattern}));
+    }
+    if (id.role == "recorder") {
       for (const auto& e : tp::bus::topic_table()) EXPECT_TRUE(has(sub, e.name)) << e.name;
+    }
     if (id.role == "observer") {
       EXPECT_TRUE(has(sub, t::kNavState));
       EXPECT_TRUE(has(sub, t::kHealth));
       EXPECT_TRUE(has(sub, t::kPathStatus));
       EXPECT_FALSE(has(sub, t::kTrackSpeedCommand));
     }
-    if (id.role == "replay")
+    if (id.role == "replay") {
       for (const char* c : {t::kTrackSpeedCommand, t::kMotorDrive, t::kMission, t::kMissionCommand})
         EXPECT_FALSE(has(pub, c)) << c;
+    }
   }
 }
 
@@ -221,7 +230,7 @@ TEST_F(KeystoreTest, AddRenewRevokeAndExpiry) {
   auto ex = ks_->expiries();
   ASSERT_FALSE(ex.empty());
   EXPECT_EQ(ex.front().what, "laptop/late certificate and permissions");
-  ks_->renew({"laptop/late"}, now_, 100);
+  ks_->renew({"laptop/late"}, now_, 400);
   ex = ks_->expiries();
   EXPECT_NE(ex.front().what, "laptop/late certificate and permissions");
 
@@ -254,4 +263,16 @@ TEST_F(KeystoreTest, ExplicitValidityForExpiredAndNotYetValidCertificates) {
   EXPECT_THROW(sec::verify_cert(old_cert.get(), ca.get(), now_), sec::PkiError);
   EXPECT_THROW(sec::verify_cert(future_cert.get(), ca.get(), now_), sec::PkiError);
   EXPECT_EQ(sec::iso_utc(sec::cert_info(old_cert.get()).not_after), "2021-01-01T00:00:00");
+  // The enclave check names the dates (a service exits with them instead of Fast DDS's bare
+  // "initialization error"); without a time it checks the chain only.
+  const auto old_files = sec::enclave_files(ks_->root(), "vehicle/old");
+  EXPECT_NO_THROW(sec::check_enclave(old_files));
+  try {
+    sec::check_enclave(old_files, now_);
+    FAIL() << "an expired certificate passed";
+  } catch (const sec::PkiError& e) {
+    EXPECT_NE(std::string(e.what()).find("expired on 2021-01-01"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(sec::check_enclave(sec::enclave_files(ks_->root(), "vehicle/future"), now_),
+               sec::PkiError);
 }

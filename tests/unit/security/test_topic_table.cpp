@@ -26,9 +26,11 @@ TEST(TopicTable, EveryTopicHasAWriterAndKnownRolesAndOneCommandAuthority) {
     EXPECT_FALSE(e.writers.empty()) << e.name;
     for (const auto& r : e.writers) EXPECT_TRUE(tp::bus::is_role(r)) << r;
     for (const auto& r : e.readers) EXPECT_TRUE(tp::bus::is_role(r)) << r;
-    // Nobody but the recorder reads what it is not listed for; the observer writes nothing.
+    // The observer writes nothing; the recorder nothing but its own Health.
     for (const auto& r : e.writers) {
-      EXPECT_NE(r, tp::bus::role::kRecorder) << e.name;
+      if (e.name != t::kHealth) {
+        EXPECT_NE(r, tp::bus::role::kRecorder) << e.name;
+      }
       EXPECT_NE(r, tp::bus::role::kObserver) << e.name;
     }
   }

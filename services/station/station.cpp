@@ -359,6 +359,9 @@ bool Station::Impl::wait_drive_armed(std::uint8_t command, const std::string& mi
   std::uint8_t cause = 0;
   std::uint64_t gen = ctx.bus.notifier().generation();
   while (!ctx.stop.load() && std::chrono::steady_clock::now() < until) {
+    // Keep the vehicle's status current while waiting: the next command echoes its stamp, and
+    // guidance takes an old echo for a link that has been silent that long (link-loss pause).
+    poll_status();
     for (const auto& o : drive_r->take()) {
       if (o.vehicle_id().to_string() != ctx.bus.vehicle_id()) continue;
       if (!o.latched()) return true;

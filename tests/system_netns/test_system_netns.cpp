@@ -219,9 +219,8 @@ TEST_F(AcrossHosts, LaneChangeCompletesFromTheSurfaceHost) {
   // five services (transient local) as soon as discovery over the tether is done.
   monitor_ = station({"monitor"}, "monitor.log", "system");
   // Each service's Health is the standing WARN of TP_INSECURE=1 (a fault would replace it).
-  const std::vector<std::string> wanted{"lane_change_0p1 loaded", "control=WARN",
-                                        "fusion=WARN",            "guidance=WARN",
-                                        "motor_io=WARN",          "plant=WARN"};
+  const std::vector<std::string> wanted{"lane_change_0p1 loaded", "control=WARN",  "fusion=WARN",
+                                        "guidance=WARN",          "motor_io=WARN", "plant=WARN"};
   // The monitor prints a block per tick: a "t=" line, then indented vehicle/path/health lines.
   std::string line, last;
   const auto until = std::chrono::steady_clock::now() + 15s;

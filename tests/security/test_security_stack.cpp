@@ -220,12 +220,29 @@ class SecurityAttacks : public ::testing::Test {
     keys_ = &Keys::get();
     stack_ = std::make_unique<Stack>("attacks", mission_file("lane_change_0p1"), 1.0,
                                      std::vector<std::string>{}, false, keys_->ks);
-    observer_ = std::make_unique<tp::bus::Bus>(
-        bus_options(stack_->domain(), "observer", keys_->ks, "observer/laptop"));
-    truth_ = observer_->reader<tp::msg::PlantTruth>(topic::kPlantTruth, qos::kState);
-    health_ = observer_->reader<tp::msg::Health>(topic::kHealth, qos::kDiagnostics);
-    ASSERT_TRUE(truth_->wait_matched(1, 30s)) << logs(*stack_);
+    // The observer must hear the plant before an attack can show the tracks stay at 0. With
+    // Fast DDS 2.9.1 a secured pair of participants now and then stays silent after discovery
+    // (test_security_stack's disabled lane change): a new observer participant, which
+    // authenticates afresh, is tried then, up to 3 times.
+    for (int attempt = 0; attempt < 3 && !heard_plant(); ++attempt) {
+      health_.reset();
+      truth_.reset();
+      observer_.reset();
+      observer_ = std::make_unique<tp::bus::Bus>(
+          bus_options(stack_->domain(), "observer", keys_->ks, "observer/laptop"));
+      truth_ = observer_->reader<tp::msg::PlantTruth>(topic::kPlantTruth, qos::kState);
+      health_ = observer_->reader<tp::msg::Health>(topic::kHealth, qos::kDiagnostics);
+      int samples = 0;
+      const auto until = std::chrono::steady_clock::now() + 20s;
+      while (samples == 0 && std::chrono::steady_clock::now() < until)
+        max_track_speed(*observer_, *truth_, 500ms, &samples);
+      heard_ = samples > 0;
+      if (!heard_) std::cout << "observer attempt " << attempt + 1 << " heard no plant truth\n";
+    }
+    ASSERT_TRUE(heard_) << "the observer never heard the plant\n" << logs(*stack_);
   }
+  bool heard_plant() const { return heard_; }
+  bool heard_ = false;
   void TearDown() override {
     health_.reset();
     truth_.reset();

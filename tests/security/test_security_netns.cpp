@@ -36,17 +36,6 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-std::string tail(const std::string& path, int lines = 12) {
-  std::vector<std::string> all;
-  std::ifstream f(path);
-  for (std::string l; std::getline(f, l);) all.push_back(l);
-  std::string out = "--- " + path + "\n";
-  for (size_t i = all.size() > static_cast<size_t>(lines) ? all.size() - lines : 0; i < all.size();
-       ++i)
-    out += "  " + all[i] + "\n";
-  return out;
-}
-
 std::string bytes_of(double v) {
   std::string b(sizeof v, '\0');
   std::memcpy(b.data(), &v, sizeof v);  // CDR little endian, as x86 memory
@@ -104,8 +93,9 @@ class SecuredHosts : public ::testing::Test {
     if (!HasFailure() && !dir_.empty()) fs::remove_all(dir_);
   }
   std::string logs() {
-    return tail(dir_ + "/station.log", 20) + tail(dir_ + "/vehicle-launch.log", 10) +
-           tail(dir_ + "/tshark.log", 5);
+    using tp::systest::Stack;
+    return Stack::tail(dir_ + "/station.log", 20) + Stack::tail(dir_ + "/vehicle-launch.log", 10) +
+           Stack::tail(dir_ + "/tshark.log", 5);
   }
 
   std::string dir_, keystore_;

@@ -152,6 +152,16 @@ class GuidanceNode {
         continue;
       }
       const std::string id = m.mission_id().to_string();
+      // A mission is durable (transient local: no age limit) but never from the future.
+      const auto stamp = tp::safety::judge_stamp(now, m.hdr().stamp_ns(), policy(kNoAgeLimit_s));
+      if (stamp != tp::safety::Reject::None) {
+        reason_ = "mission '" + id + "' rejected: stamped " +
+                  std::to_string(tp::time::to_seconds(m.hdr().stamp_ns() - now)) +
+                  " s in the future";
+        gate_.reject(topic::kMission, stamp, now, reason_);
+        std::cerr << "guidance: " << reason_ << "\n";
+        continue;
+      }
       try {
         // The vehicle's own limits, whatever the station checked (or was forced past).
         const auto mission = tp::bus::from_msg(m);
@@ -277,6 +287,7 @@ class GuidanceNode {
   tp::time::Nanos last_echo_ = 0;  // newest PathStatus stamp a station echoed back
   tp::bus::SampleAge nav_age_, link_age_, odo_age_;  // timeouts that hold at any sim speed
   static constexpr double kDriveLatchGrace_s = 0.5;
+  static constexpr double kNoAgeLimit_s = 1e9;
   bool drive_latched_ = false, was_running_ = false;
   tp::bus::SampleAge latched_age_;  // since motor_io's odometry first said latched
   tp::safety::InputMonitor monitor_;

@@ -55,6 +55,9 @@ int forge(tp::bus::ServiceContext& ctx, const Target<T>& t, const std::atomic<bo
   T m;
   t.base(m);
   send(m, ctx.clock.now() + kDay);
+  // Room for the readers to take it: a keep-last reader would otherwise see only the newest of
+  // the burst below.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
                         std::numeric_limits<double>::infinity(),
                         -std::numeric_limits<double>::infinity()};

@@ -449,6 +449,10 @@ TEST_F(Fault, PoisonedSamplesOnEveryTopicAreRejected) {
   ASSERT_GE(api_state_ms(port, &body), 0);
   EXPECT_NE(body.find("lane_change_0p1"), std::string::npos) << body.substr(0, 400);
   EXPECT_EQ(body.find("\"forged\""), std::string::npos) << "a forged mission was loaded";
+  // The valid mission stamped a day ahead was judged by its stamp.
+  EXPECT_NE(Rig::slurp(rig_->dir() + "/guidance.log").find("mission 'forged' rejected: stamped "),
+            std::string::npos)
+      << rig_->logs();
 }
 
 // --- geofence ------------------------------------------------------------------------------------

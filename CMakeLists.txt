@@ -8,6 +8,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
+# RelWithDebInfo keeps line tables and function names (-g1): enough for backtraces, perf and
+# sanitizer reports, and the build takes about 40 % less time than with full debug info (one
+# test file: 44 s at -O2 -g, 25 s at -O2 -g1). -DTP_DEBUG_INFO=-g for gdb with locals.
+set(TP_DEBUG_INFO "-g1" CACHE STRING "Debug information of RelWithDebInfo builds (-g1 or -g)")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 ${TP_DEBUG_INFO} -DNDEBUG")
 
 option(TP_BUILD_DDS "Build the Fast DDS bus, services and system tests" ON)
 option(TP_BUILD_TESTS "Build the tests" ON)

@@ -1,3 +1,15 @@
+# Test harnesses build at -O1: the code under test is the libraries' and services', built at the
+# project's -O2, and a test file compiles in a fifth less time. Benchmarks keep -O2 (bench/).
+add_compile_options($<$<CONFIG:RelWithDebInfo,Release>:-O1>)
+# The process launcher of the system tests, benchmarks and fault rig (system/stack.cpp), and the
+# network-namespace pair (system_netns/netns.cpp): compiled once, linked by each program.
+if(TP_BUILD_DDS)
+  add_library(tp_systest STATIC system/stack.cpp)
+  target_include_directories(tp_systest PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/system)
+  add_library(tp_systest_netns STATIC system_netns/netns.cpp)
+  target_include_directories(tp_systest_netns PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/system_netns)
+  target_link_libraries(tp_systest_netns PUBLIC tp_systest)
+endif()
 file(GLOB _unit_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
 foreach(d ${_unit_dirs})
   if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)

@@ -156,6 +156,67 @@ void apply_topic_qos(const std::string& topic_name, dds::DataReaderQos& qos) {
   if (authority::owned(topic_name)) set_authority(qos);
 }
 
+dds::Topic* Bus::topic(const std::string& name, dds::TopicDataType* (*make)()) {
+  std::lock_guard<std::mutex> lk(m_);
+  auto it = topics_.find(name);
+  if (it != topics_.end()) return it->second;
+  dds::TypeSupport ts(make());
+  // Discovery announces each type's complete TypeObject (PID 0x0072: name, members), so
+  // generic tools discover the types (tests/system_monitor), and no XTypes TypeInformation
+  // (PID 0x0075): Fast DDS 2.9 writes it in a pre-1.3 layout that Cyclone DDS 0.10 rejects
+  // with the whole endpoint ("pid 75 (TYPE_INFORMATION) invalid"), and the TypeLookup it
+  // serves returned tp::msg::PlantTruth without its Pose2D member (measured, Fast DDS 2.9.1).
+  ts->auto_fill_type_information(false);
+  ts->auto_fill_type_object(true);
+  const std::string type_name = ts.get_type_name();
+  if (participant_->find_type(type_name).empty() &&
+      ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw BusError("cannot register type " + type_name);
+  }
+  dds::Topic* t = participant_->create_topic(name, type_name, dds::TOPIC_QOS_DEFAULT);
+  if (!t) throw BusError("cannot create topic " + name);
+  topics_[name] = t;
+  return t;
+}
+
+dds::DataWriter* Bus::create_writer(dds::Topic* t, const std::string& topic_name,
+                                    const std::string& qos_class, int ownership_strength,
+                                    dds::DataWriterListener* listener) {
+  dds::DataWriterQos q;
+  if (publisher_->get_datawriter_qos_from_profile(qos_class + ".writer", q) !=
+      ReturnCode_t::RETCODE_OK)
+    throw BusError("no DDS profile " + qos_class + ".writer for " + topic_name);
+  apply_topic_qos(topic_name, q, ownership_strength);
+  dds::DataWriter* w =
+      publisher_->create_datawriter(t, q, listener, dds::StatusMask::publication_matched());
+  if (!w)
+    throw BusError("cannot create writer for " + topic_name + " (profile " + qos_class +
+                   ".writer)" + not_permitted());
+  return w;
+}
+
+dds::DataReader* Bus::create_reader(dds::Topic* t, const std::string& topic_name,
+                                    const std::string& qos_class,
+                                    dds::DataReaderListener* listener) {
+  dds::DataReaderQos q;
+  if (subscriber_->get_datareader_qos_from_profile(qos_class + ".reader", q) !=
+      ReturnCode_t::RETCODE_OK)
+    throw BusError("no DDS profile " + qos_class + ".reader for " + topic_name);
+  apply_topic_qos(topic_name, q);
+  dds::DataReader* r = subscriber_->create_datareader(
+      t, q, listener, dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
+  if (!r)
+    throw BusError("cannot create reader for " + topic_name + " (profile " + qos_class +
+                   ".reader)" + not_permitted());
+  return r;
+}
+
+std::string Bus::not_permitted() const {
+  return security_.secured
+             ? ": does the permissions document of " + security_.identity + " allow it?"
+             : "";
+}
+
 Bus::~Bus() {
   if (participant_) {
     participant_->delete_contained_entities();

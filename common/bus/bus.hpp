@@ -308,17 +308,8 @@ class Bus {
     w->publisher_ = publisher_;
     w->listener_ = std::make_unique<typename Writer<T>::Listener>();
     w->listener_->m = w->matches_;
-    dds::Topic* t = topic<T>(topic_name);
-    dds::DataWriterQos q;
-    if (publisher_->get_datawriter_qos_from_profile(qos_class + ".writer", q) !=
-        ReturnCode_t::RETCODE_OK)
-      throw BusError("no DDS profile " + qos_class + ".writer for " + topic_name);
-    apply_topic_qos(topic_name, q, ownership_strength);
-    w->writer_ = publisher_->create_datawriter(t, q, w->listener_.get(),
-                                               dds::StatusMask::publication_matched());
-    if (!w->writer_)
-      throw BusError("cannot create writer for " + topic_name + " (profile " + qos_class +
-                     ".writer)" + not_permitted());
+    w->writer_ = create_writer(topic(topic_name, &make_type_support<T>), topic_name, qos_class,
+                               ownership_strength, w->listener_.get());
     return w;
   }
 
@@ -333,51 +324,29 @@ class Bus {
     r->listener_->m = r->matches_;
     r->listener_->notifier = wake ? &notifier_ : nullptr;
     r->listener_->hook = std::move(hook);
-    dds::Topic* t = topic<T>(topic_name);
-    dds::DataReaderQos q;
-    if (subscriber_->get_datareader_qos_from_profile(qos_class + ".reader", q) !=
-        ReturnCode_t::RETCODE_OK)
-      throw BusError("no DDS profile " + qos_class + ".reader for " + topic_name);
-    apply_topic_qos(topic_name, q);
-    r->reader_ = subscriber_->create_datareader(t, q, r->listener_.get(),
-                                                dds::StatusMask::data_available()
-                                                    << dds::StatusMask::subscription_matched());
-    if (!r->reader_)
-      throw BusError("cannot create reader for " + topic_name + " (profile " + qos_class +
-                     ".reader)" + not_permitted());
+    r->reader_ = create_reader(topic(topic_name, &make_type_support<T>), topic_name, qos_class,
+                               r->listener_.get());
     return r;
   }
 
  private:
-  /// ": not permitted to IDENTITY?" on a secured bus (a refused endpoint is the usual cause).
-  std::string not_permitted() const {
-    return security_.secured
-               ? ": does the permissions document of " + security_.identity + " allow it?"
-               : "";
-  }
+  // The typed templates above stay thin: QoS, topics and endpoints are made here, out of line
+  // (bus.cpp), so a service with a dozen topic types does not compile Fast DDS's QoS code once
+  // per type.
   template <class T>
-  dds::Topic* topic(const std::string& name) {
-    std::lock_guard<std::mutex> lk(m_);
-    auto it = topics_.find(name);
-    if (it != topics_.end()) return it->second;
-    dds::TypeSupport ts(new typename TypeSupportOf<T>::type());
-    // Discovery announces each type's complete TypeObject (PID 0x0072: name, members), so
-    // generic tools discover the types (tests/system_monitor), and no XTypes TypeInformation
-    // (PID 0x0075): Fast DDS 2.9 writes it in a pre-1.3 layout that Cyclone DDS 0.10 rejects
-    // with the whole endpoint ("pid 75 (TYPE_INFORMATION) invalid"), and the TypeLookup it
-    // serves returned tp::msg::PlantTruth without its Pose2D member (measured, Fast DDS 2.9.1).
-    ts->auto_fill_type_information(false);
-    ts->auto_fill_type_object(true);
-    const std::string type_name = ts.get_type_name();
-    if (participant_->find_type(type_name).empty() &&
-        ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
-      throw BusError("cannot register type " + type_name);
-    }
-    dds::Topic* t = participant_->create_topic(name, type_name, dds::TOPIC_QOS_DEFAULT);
-    if (!t) throw BusError("cannot create topic " + name);
-    topics_[name] = t;
-    return t;
+  static dds::TopicDataType* make_type_support() {
+    return new typename TypeSupportOf<T>::type();
   }
+  /// The topic `name`, created with the type `make()` supports on first use. Throws BusError.
+  dds::Topic* topic(const std::string& name, dds::TopicDataType* (*make)());
+  /// Throws BusError (naming the profile, and the permissions on a secured bus).
+  dds::DataWriter* create_writer(dds::Topic* t, const std::string& topic_name,
+                                 const std::string& qos_class, int ownership_strength,
+                                 dds::DataWriterListener* listener);
+  dds::DataReader* create_reader(dds::Topic* t, const std::string& topic_name,
+                                 const std::string& qos_class, dds::DataReaderListener* listener);
+  /// ": not permitted to IDENTITY?" on a secured bus (a refused endpoint is the usual cause).
+  std::string not_permitted() const;
 
   BusOptions options_;
   SecurityStatus security_;

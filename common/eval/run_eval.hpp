@@ -13,6 +13,12 @@
 namespace tp::eval {
 
 /// One instant of a run. Desired values are what guidance asked for at that instant.
+/// A navigation estimate is compared with the truth only when their stamps are at most this far
+/// apart [s, bus time]: after a link outage the first truth samples would otherwise be compared
+/// with the estimate from before it, and the vehicle's motion in between counted as nav error.
+/// A sample without a contemporary estimate takes the truth as its estimate (no error counted).
+constexpr double kNavPairing_s = 0.5;
+
 struct RunSample {
   double t_s = 0;           ///< [s] since the mission started
   double x_m = 0, y_m = 0;  ///< true (or, without truth, estimated) mass-centre position

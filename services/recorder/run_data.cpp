@@ -132,8 +132,10 @@ RunData load_run(const BagReader& bag, const std::string& mission_id) {
     const auto* nav = newest_at(navs, i_nav, t);
     r.desired_heading_rad = ref ? ref->heading_rad() : yaw;
     r.desired_speed_m_s = ref ? ref->speed_m_s() : 0;
-    r.est_x_m = nav ? nav->pose().x_m() : x;
-    r.est_y_m = nav ? nav->pose().y_m() : y;
+    const bool paired = nav && std::abs(static_cast<double>(nav->hdr().stamp_ns() - t)) * 1e-9 <=
+                                   tp::eval::kNavPairing_s;
+    r.est_x_m = paired ? nav->pose().x_m() : x;
+    r.est_y_m = paired ? nav->pose().y_m() : y;
     run.samples.push_back(r);
   };
   if (run.truth) {

@@ -188,8 +188,10 @@ int Station::run_mission(const tp::guidance::Mission& m, const std::string& out_
       r.slip_right = sr;
       r.desired_heading_rad = ref ? ref->heading_rad() : yaw;
       r.desired_speed_m_s = ref ? ref->speed_m_s() : 0;
-      r.est_x_m = nav ? nav->pose().x_m() : x;
-      r.est_y_m = nav ? nav->pose().y_m() : y;
+      const bool paired = nav && std::abs(time::to_seconds(nav->hdr().stamp_ns() - stamp)) <=
+                                     tp::eval::kNavPairing_s;
+      r.est_x_m = paired ? nav->pose().x_m() : x;
+      r.est_y_m = paired ? nav->pose().y_m() : y;
       if (r.t_s >= 0) samples.push_back(r);
     };
     if (have_truth) {

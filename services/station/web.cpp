@@ -413,6 +413,7 @@ struct WebServer::Impl {
     std::lock_guard<std::mutex> lk(m);
     s.wall = Steady::now();
     s.now = ctx.clock.now();
+    s.utc_s = static_cast<std::int64_t>(std::time(nullptr));
     s.nav = nav;
     s.nav_wall = nav_wall;
     s.truth = truth;

@@ -13,13 +13,20 @@
 // Timestamps are CLOCK_MONOTONIC: hdr.stamp_ns is the sender's time just before write(); the
 // sample id and the source stamp ride in payload fields.
 //
-//   bench_bus_chain [--samples N] [--gap-us U] [--out FILE.md]
+// --secure adds a fourth chain, the tp one under DDS Security (a keystore made at start from
+// deploy/security/deployment.yaml; each relay runs as the service of its hop, the source as
+// motor_io and the sink as the plant, so every endpoint is one its permissions allow), measured
+// in the same interleaved run. Every chain's time to connect (start of the relays to the first
+// sample through all hops) is printed too.
+//
+//   bench_bus_chain [--samples N] [--gap-us U] [--secure] [--out FILE.md]
 #include <fastrtps/config.h>
 #include <CLI/CLI.hpp>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include "cli/cli.hpp"
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <condition_variable>
@@ -29,10 +36,13 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <set>
 
 #include "bench_common.hpp"
 #include "bus/bus.hpp"
 #include "bus/topics.hpp"
+#include "security/documents.hpp"
+#include "security/keystore.hpp"
 
 namespace {
 
@@ -57,6 +67,12 @@ struct Hop {
 };
 
 constexpr int kHops = 5;
+// The enclave each relay of the secured chain runs as (the service that reads hop k and writes
+// hop k + 1), and those of the source (writes YawRate) and the sink (reads MotorDrive).
+constexpr std::array<const char*, 4> kRelayIdentity{"vehicle/fusion", "vehicle/guidance",
+                                                    "vehicle/control", "vehicle/motor_io"};
+constexpr const char* kSourceIdentity = "vehicle/motor_io";
+constexpr const char* kSinkIdentity = "vehicle/plant";
 const std::array<Hop, kHops> kChain{{
     {"YawRate", "sensor -> fusion", tp::bus::topic::kYawRate, tp::bus::qos::kSensors, false, 100},
     {"NavState", "fusion -> guidance", tp::bus::topic::kNavState, tp::bus::qos::kState, false, 5},
@@ -238,14 +254,25 @@ int bare_relay(int hop, int domain, const std::string& rec_file) {
 /// `in_listener` false: the listener wakes the loop thread through the Bus notifier and the loop
 /// take()s and publishes (as the services do). True: Reader::take() and Writer::publish() inside
 /// the listener (the Reader hook), to separate the wrapper's cost from the thread hand-off.
-template <class In, class Out>
-int tp_relay(int hop, int domain, const std::string& profile, const std::string& rec_file,
-             bool in_listener) {
+/// `keystore` non-empty: secured, as the service of this hop.
+tp::bus::BusOptions tp_options(int domain, const std::string& profile, const std::string& name,
+                               const std::string& keystore, const std::string& identity) {
   tp::bus::BusOptions bo;
   bo.domain_id = domain;
   bo.profile_file = profile;
-  bo.name = "bench_tp_relay" + std::to_string(hop);
-  tp::bus::Bus bus(bo);
+  bo.name = name;
+  if (!keystore.empty()) {
+    bo.security.keystore = keystore;
+    bo.security.identity = identity;
+  }
+  return bo;
+}
+
+template <class In, class Out>
+int tp_relay(int hop, int domain, const std::string& profile, const std::string& rec_file,
+             bool in_listener, const std::string& keystore) {
+  tp::bus::Bus bus(tp_options(domain, profile, "bench_tp_relay" + std::to_string(hop), keystore,
+                              kRelayIdentity[hop]));
   std::vector<Record> rec;
   {
     auto w = bus.writer<Out>(kChain[hop + 1].topic, kChain[hop + 1].qos);
@@ -285,25 +312,26 @@ int tp_relay(int hop, int domain, const std::string& profile, const std::string&
 }
 
 int relay_main(const std::string& variant, int hop, int domain, const std::string& profile,
-               const std::string& rec_file) {
+               const std::string& rec_file, const std::string& keystore) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const bool tp = variant != "bare", li = variant == "tp_listener";
+  const std::string ks = variant == "tp_secure" ? keystore : "";
   switch (hop) {
     case 0:
-      return tp ? tp_relay<msg::YawRate, msg::NavState>(hop, domain, profile, rec_file, li)
+      return tp ? tp_relay<msg::YawRate, msg::NavState>(hop, domain, profile, rec_file, li, ks)
                 : bare_relay<msg::YawRate, msg::NavState>(hop, domain, rec_file);
     case 1:
       return tp ? tp_relay<msg::NavState, msg::GuidanceReference>(hop, domain, profile, rec_file,
-                                                                  li)
+                                                                  li, ks)
                 : bare_relay<msg::NavState, msg::GuidanceReference>(hop, domain, rec_file);
     case 2:
       return tp ? tp_relay<msg::GuidanceReference, msg::TrackSpeedCommand>(hop, domain, profile,
-                                                                           rec_file, li)
+                                                                           rec_file, li, ks)
                 : bare_relay<msg::GuidanceReference, msg::TrackSpeedCommand>(hop, domain, rec_file);
     case 3:
       return tp ? tp_relay<msg::TrackSpeedCommand, msg::MotorDrive>(hop, domain, profile, rec_file,
-                                                                    li)
+                                                                    li, ks)
                 : bare_relay<msg::TrackSpeedCommand, msg::MotorDrive>(hop, domain, rec_file);
     default:
       std::cerr << "bench_bus_chain: no relay for hop " << hop << "\n";
@@ -342,8 +370,15 @@ class Endpoint {
 class TpEndpoint final : public Endpoint {
  public:
   /// `in_listener`: the sink takes inside the listener (Reader hook), else on its own thread.
-  TpEndpoint(int domain, const std::string& profile, bool in_listener)
-      : bus_(opts(domain, profile)) {
+  /// `keystore` non-empty: secured, the source and the sink as two participants (motor_io and
+  /// the plant), each with only what its permissions allow.
+  TpEndpoint(int domain, const std::string& profile, bool in_listener,
+             const std::string& keystore = "")
+      : bus_(tp_options(domain, profile, "bench_tp_source", keystore, kSourceIdentity)) {
+    if (!keystore.empty())
+      sink_bus_ = std::make_unique<tp::bus::Bus>(
+          tp_options(domain, profile, "bench_tp_sink", keystore, kSinkIdentity));
+    tp::bus::Bus& sink_bus = sink_bus_ ? *sink_bus_ : bus_;
     w_ = bus_.writer<msg::YawRate>(kChain[0].topic, kChain[0].qos);
     std::function<void(dds::DataReader*)> hook;
     if (in_listener) {
@@ -351,7 +386,7 @@ class TpEndpoint final : public Endpoint {
         if (auto* r = rp_.load()) take(*r);
       };
     }
-    r_ = bus_.reader<msg::MotorDrive>(kChain[4].topic, kChain[4].qos, !in_listener, hook);
+    r_ = sink_bus.reader<msg::MotorDrive>(kChain[4].topic, kChain[4].qos, !in_listener, hook);
     rp_ = r_.get();
     if (!in_listener) sink_ = std::thread([this] { sink(); });
   }
@@ -360,6 +395,7 @@ class TpEndpoint final : public Endpoint {
     if (sink_.joinable()) sink_.join();
     r_.reset();
     w_.reset();
+    sink_bus_.reset();
   }
   void send(double id) override {
     msg::YawRate y;
@@ -368,13 +404,6 @@ class TpEndpoint final : public Endpoint {
   }
 
  private:
-  static tp::bus::BusOptions opts(int domain, const std::string& profile) {
-    tp::bus::BusOptions bo;
-    bo.domain_id = domain;
-    bo.profile_file = profile;
-    bo.name = "bench_tp_source";
-    return bo;
-  }
   void take(tp::bus::Reader<msg::MotorDrive>& r) {
     for (const auto& s : r.take()) {
       const std::int64_t t = mono_ns();
@@ -383,13 +412,15 @@ class TpEndpoint final : public Endpoint {
     }
   }
   void sink() {
-    std::uint64_t seen = bus_.notifier().generation();
+    auto& n = (sink_bus_ ? *sink_bus_ : bus_).notifier();
+    std::uint64_t seen = n.generation();
     while (!stop_) {
-      seen = bus_.notifier().wait(seen, std::chrono::milliseconds(50));
+      seen = n.wait(seen, std::chrono::milliseconds(50));
       take(*r_);
     }
   }
   tp::bus::Bus bus_;
+  std::unique_ptr<tp::bus::Bus> sink_bus_;
   std::unique_ptr<tp::bus::Writer<msg::YawRate>> w_;
   std::unique_ptr<tp::bus::Reader<msg::MotorDrive>> r_;
   std::atomic<tp::bus::Reader<msg::MotorDrive>*> rp_{nullptr};
@@ -438,6 +469,8 @@ struct VariantResult {
   std::vector<double> e2e4_us, e2e5_us;           // source -> motor_io, source -> driver
   std::vector<double> resid_us;                   // summed time inside the 4 relays
   int lost = 0;
+  double connect_s = -1;                    // relays started -> first sample through every hop
+  double cpu_connect_s = 0, cpu_run_s = 0;  // the 4 relays' CPU: start -> connected, the run
 };
 
 }  // namespace
@@ -445,7 +478,9 @@ struct VariantResult {
 int main(int argc, char** argv) {
   CLI::App app{"control-chain latency: trackpilot bus vs bare Fast DDS, one process per hop"};
   int samples = 3000, warmup = 200, gap_us = 1000, domain_tp = 221, domain_bare = 222,
-      domain_tpl = 223;
+      domain_tpl = 223, domain_tps = 224;
+  bool secure = false;
+  std::string keystore;
   std::string out, profile = std::string(TP_SOURCE_DIR) + "/deploy/dds/trackpilot.xml";
   std::string relay_variant, rec_file;
   int relay_hop = -1;
@@ -462,25 +497,34 @@ int main(int argc, char** argv) {
   app.add_option("--domain-tp-listener", domain_tpl,
                  "DDS domain of the trackpilot chain that forwards inside the listener")
       ->check(CLI::Range(1, 232));
+  app.add_option("--domain-tp-secure", domain_tps,
+                 "DDS domain of the secured trackpilot chain (a simulation domain of "
+                 "deploy/security/deployment.yaml)")
+      ->check(CLI::Range(1, 232));
+  app.add_flag("--secure", secure, "add the trackpilot chain under DDS Security");
   app.add_option("--profile", profile, "trackpilot DDS profile")->check(CLI::ExistingFile);
   app.add_option("--out", out, "write a Markdown fragment with the table and settings");
   // Internal: the relay roles this program starts itself in.
   app.add_option("--relay-variant", relay_variant)->group("");
   app.add_option("--relay-hop", relay_hop)->group("");
   app.add_option("--relay-records", rec_file)->group("");
+  app.add_option("--relay-keystore", keystore)->group("");
   TP_CLI_PARSE(app, argc, argv);
-  if (domain_tp == domain_bare || domain_tp == domain_tpl || domain_tpl == domain_bare) {
-    std::cerr << "bench_bus_chain: the three chains need different domains\n";
+  const std::map<std::string, int> domains{{"tp", domain_tp},
+                                           {"tp_listener", domain_tpl},
+                                           {"bare", domain_bare},
+                                           {"tp_secure", domain_tps}};
+  if (std::set<int>{domain_tp, domain_tpl, domain_bare, domain_tps}.size() != 4) {
+    std::cerr << "bench_bus_chain: the chains need different domains\n";
     return 2;
   }
-  const std::map<std::string, int> domains{
-      {"tp", domain_tp}, {"tp_listener", domain_tpl}, {"bare", domain_bare}};
   // The bare side must see Fast DDS's own defaults, not a profile file from the environment.
   unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
   if (!relay_variant.empty()) {
     try {
       if (!domains.count(relay_variant)) throw std::runtime_error("unknown variant");
-      return relay_main(relay_variant, relay_hop, domains.at(relay_variant), profile, rec_file);
+      return relay_main(relay_variant, relay_hop, domains.at(relay_variant), profile, rec_file,
+                        keystore);
     } catch (const std::exception& e) {
       std::cerr << "bench_bus_chain relay " << relay_variant << "/" << relay_hop << ": " << e.what()
                 << "\n";
@@ -491,10 +535,21 @@ int main(int argc, char** argv) {
   const std::string dir =
       std::filesystem::temp_directory_path().string() + "/tp-bench-bus-" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
-  const std::array<std::string, 3> variants{"tp", "tp_listener", "bare"};
+  std::vector<std::string> variants{"tp", "tp_listener", "bare"};
+  if (secure) variants.push_back("tp_secure");
+  const int nv = static_cast<int>(variants.size());
   const std::string load_before = tp::bench::loadavg();
   std::map<std::string, VariantResult> res;
   try {
+    if (secure) {
+      // A keystore of the project's deployment, valid from now (tp-keys init does the same).
+      keystore = dir + "/keys";
+      tp::security::Keystore ks(keystore);
+      ks.init(tp::security::load_deployment(std::string(TP_SOURCE_DIR) +
+                                            "/deploy/security/deployment.yaml"),
+              std::time(nullptr));
+    }
+    const std::int64_t t_start = mono_ns();
     std::vector<std::unique_ptr<tp::bench::Child>> relays;
     for (const auto& v : variants)
       for (int k = 0; k < 4; ++k)
@@ -504,41 +559,63 @@ int main(int argc, char** argv) {
                 tp::bench::self_exe(), "--relay-variant", v, "--relay-hop", std::to_string(k),
                 "--relay-records", dir + "/" + v + "_" + std::to_string(k) + ".rec", "--domain-tp",
                 std::to_string(domain_tp), "--domain-bare", std::to_string(domain_bare),
-                "--domain-tp-listener", std::to_string(domain_tpl), "--profile", profile},
+                "--domain-tp-listener", std::to_string(domain_tpl), "--domain-tp-secure",
+                std::to_string(domain_tps), "--profile", profile, "--relay-keystore", keystore},
             dir + "/" + v + "_" + std::to_string(k) + ".log"));
     std::map<std::string, std::unique_ptr<Endpoint>> ep;
     ep["tp"] = std::make_unique<TpEndpoint>(domain_tp, profile, false);
     ep["tp_listener"] = std::make_unique<TpEndpoint>(domain_tpl, profile, true);
     ep["bare"] = std::make_unique<BareEndpoint>(domain_bare);
+    if (secure)
+      ep["tp_secure"] = std::make_unique<TpEndpoint>(domain_tps, profile, false, keystore);
 
-    // Discovery: ping each chain (negative ids) until 20 in a row come back.
-    for (const auto& v : variants) {
-      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-      int in_row = 0;
+    // Discovery: ping every chain in turn (negative ids) until each has answered 20 in a row;
+    // the first answer times its connection.
+    {
+      const int limit_s = secure ? 120 : 30;
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(limit_s);
+      std::map<std::string, int> in_row;
       double id = -1;
-      while (in_row < 20) {
-        if (std::chrono::steady_clock::now() > until)
-          throw std::runtime_error("chain '" + v + "' did not connect in 30 s (logs in " + dir +
-                                   ")");
-        ep[v]->send(id);
-        in_row = ep[v]->arrivals.wait_for(id, std::chrono::milliseconds(100)) ? in_row + 1 : 0;
-        id -= 1;
+      for (bool all = false; !all; id -= 1) {
+        all = true;
+        for (const auto& v : variants) {
+          if (in_row[v] >= 20) continue;
+          all = false;
+          if (std::chrono::steady_clock::now() > until)
+            throw std::runtime_error("chain '" + v + "' did not connect in " +
+                                     std::to_string(limit_s) + " s (logs in " + dir + ")");
+          ep[v]->send(id);
+          const bool back = ep[v]->arrivals.wait_for(id, std::chrono::milliseconds(50));
+          if (back && res[v].connect_s < 0) res[v].connect_s = (mono_ns() - t_start) * 1e-9;
+          in_row[v] = back ? in_row[v] + 1 : 0;
+        }
       }
     }
+    // The relays' CPU: what connecting cost, then what the interleaved run costs.
+    auto relay_cpu = [&](const std::string& v) {
+      double sum = 0;
+      for (int k = 0; k < 4; ++k)
+        for (const auto& r : relays)
+          if (r->name() == "relay_" + v + "_" + std::to_string(k))
+            sum += std::max(0.0, tp::bench::cpu_s(r->pid()));
+      return sum;
+    };
+    for (const auto& v : variants) res[v].cpu_connect_s = relay_cpu(v);
     std::cout << "chains connected; " << warmup << " warm-up + " << samples
               << " samples per variant, interleaved\n";
     // Warm-up ids -1e6 - i, measured ids 0 .. samples-1; each sample completes (or times out)
     // before the next is sent; the variant order alternates.
     for (int i = -warmup; i < samples; ++i) {
       const double id = i < 0 ? -1e6 + i : i;
-      for (int j = 0; j < 3; ++j) {
-        const auto& v = variants[(i + j + warmup) % 3];
+      for (int j = 0; j < nv; ++j) {
+        const auto& v = variants[(i + j + warmup) % nv];
         ep[v]->send(id);
         if (!ep[v]->arrivals.wait_for(id, std::chrono::milliseconds(200)) && i >= 0) ++res[v].lost;
         if (gap_us > 0) std::this_thread::sleep_for(std::chrono::microseconds(gap_us));
       }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (const auto& v : variants) res[v].cpu_run_s = relay_cpu(v) - res[v].cpu_connect_s;
     for (auto& r : relays) r->stop();
     for (const auto& v : variants) {
       std::array<std::map<double, Record>, kHops> by_hop;
@@ -580,6 +657,9 @@ int main(int argc, char** argv) {
   t.head = {"path",        "QoS",           "bytes",         "tp p50 us",     "tp p99 us",
             "tp max us",   "tp-lis p50 us", "tp-lis p99 us", "tp-lis max us", "bare p50 us",
             "bare p99 us", "bare max us",   "tp/bare p50",   "tp/bare p99",   "tp-lis/bare p50"};
+  if (secure)
+    for (const char* h : {"sec p50 us", "sec p99 us", "sec max us", "sec/tp p50", "sec/tp p99"})
+      t.head.push_back(h);
   bool finite = true;
   auto row = [&](const std::string& path, const std::string& qos, const std::string& bytes,
                  std::vector<double> VariantResult::*field, int hop) {
@@ -595,6 +675,13 @@ int main(int argc, char** argv) {
     r.push_back(tp::bench::fmt("%.2f", a.p50 / b.p50));
     r.push_back(tp::bench::fmt("%.2f", a.p99 / b.p99));
     r.push_back(tp::bench::fmt("%.2f", l.p50 / b.p50));
+    if (secure) {
+      const auto c = pick("tp_secure");
+      finite = finite && std::isfinite(c.p50);
+      for (double x : {c.p50, c.p99, c.max}) r.push_back(tp::bench::fmt("%.1f", x));
+      r.push_back(tp::bench::fmt("%.2f", c.p50 / a.p50));
+      r.push_back(tp::bench::fmt("%.2f", c.p99 / a.p99));
+    }
     t.rows.push_back(r);
   };
   for (int k = 0; k < kHops; ++k) {
@@ -631,7 +718,24 @@ int main(int argc, char** argv) {
               "KEEP_LAST of the same depth, same generated types; take + write inside "
               "on_data_available (domain "
            << domain_bare << ")\n"
-           << "- data sharing: off in all (the types have a string key, so they are not plain)\n"
+           << "- data sharing: off in all (the types have a string key, so they are not plain)\n";
+  if (secure)
+    settings << "- sec: the tp chain under DDS Security (domain " << domain_tps
+             << "): a keystore made at start from deploy/security/deployment.yaml, each relay "
+                "as its hop's service (fusion, guidance, control, motor_io), the source as "
+                "motor_io and the sink as the plant; deploy/security governance (RTPS messages "
+                "signed; YawRate, NavState, GuidanceReference, TrackSpeedCommand and MotorDrive "
+                "payloads encrypted, submessages signed)\n";
+  settings << "- time to connect (relays started -> first sample through every hop, the chains "
+              "pinged in turn):";
+  for (const auto& v : variants)
+    settings << " " << v << " " << tp::bench::fmt("%.2f", res[v].connect_s) << " s";
+  settings << "\n- CPU of the 4 relays (utime + stime, 10 ms ticks): to connect /"
+              " per sample of the run [us]:";
+  for (const auto& v : variants)
+    settings << " " << v << " " << tp::bench::fmt("%.2f", res[v].cpu_connect_s) << " s / "
+             << tp::bench::fmt("%.0f", res[v].cpu_run_s * 1e6 / (samples + warmup));
+  settings << "\n"
            << "- samples: " << samples << " per variant after " << warmup
            << " warm-up, one in flight at a time, variants interleaved (order rotating), " << gap_us
            << " us pause after each; complete / lost (no answer in 200 ms):";

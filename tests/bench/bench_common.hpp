@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -90,6 +91,23 @@ inline std::string loadavg() {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.2f / %.2f / %.2f", a, b, c);
   return buf;
+}
+
+/// CPU time a process has used [s] (utime + stime of /proc/PID/stat), or -1 when it is gone.
+inline double cpu_s(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const auto close = stat.rfind(')');
+  if (close == std::string::npos) return -1;
+  // Fields after the comm: 3 state, 4 ppid, ... 14 utime, 15 stime.
+  std::istringstream rest(stat.substr(close + 2));
+  std::string x;
+  long utime = 0, stime = 0;
+  for (int field = 3; field <= 15 && rest >> x; ++field) {
+    if (field == 14) utime = std::stol(x);
+    if (field == 15) stime = std::stol(x);
+  }
+  return static_cast<double>(utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 /// A Markdown table: header row and body rows (already formatted cells).

@@ -14,15 +14,18 @@ target_link_libraries(tp-fault-forge PRIVATE tp_bus)
 add_executable(tp-nfq-delay nfq_delay.cpp)
 target_link_libraries(tp-nfq-delay PRIVATE PkgConfig::NFQ CLI11::CLI11)
 
-# A test program on the fault rig (rig.cpp over the system tests' Process and HostPair).
+# The fault rig (rig.cpp over the system tests' Process and HostPair), compiled once.
+add_library(tp_faultrig STATIC rig.cpp)
+target_link_libraries(tp_faultrig PUBLIC tp_systest_netns nlohmann_json::nlohmann_json)
+target_compile_definitions(tp_faultrig PUBLIC
+                           TP_FAULT_PROBE="$<TARGET_FILE:tp-fault-probe>"
+                           TP_FAULT_FORGE="$<TARGET_FILE:tp-fault-forge>"
+                           TP_NFQ_DELAY="$<TARGET_FILE:tp-nfq-delay>")
+
+# A test program on the fault rig.
 function(tp_fault_test_exe name)
-  add_executable(${name} ${ARGN} rig.cpp ../system_netns/netns.cpp ../system/stack.cpp)
-  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json GTest::gtest
-                                        GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE
-                             TP_FAULT_PROBE="$<TARGET_FILE:tp-fault-probe>"
-                             TP_FAULT_FORGE="$<TARGET_FILE:tp-fault-forge>"
-                             TP_NFQ_DELAY="$<TARGET_FILE:tp-nfq-delay>")
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE tp_faultrig GTest::gtest GTest::gtest_main)
   add_dependencies(${name} tp-plant tp-motor-io tp-fusion tp-guidance tp-control tp-station
                    tp-fault-probe tp-fault-forge tp-nfq-delay)
 endfunction()

@@ -13,6 +13,7 @@
 #include "bus/bus.hpp"
 #include "bus/topics.hpp"
 #include "stack.hpp"
+#include "stack_bus.hpp"
 
 using namespace std::chrono_literals;
 using tp::systest::Stack;
@@ -29,15 +30,6 @@ std::string logs(Stack& s) {
     out += std::string(n) + ":\n" + Stack::tail(s.dir() + "/" + n + ".log", 8);
   }
   return out;
-}
-
-tp::bus::BusOptions test_bus(const Stack& s) {
-  tp::bus::BusOptions o;
-  o.domain_id = s.domain();
-  o.profile_file = tp::systest::source_dir() + "/deploy/dds/trackpilot.xml";
-  o.vehicle_id = "tp1";
-  o.name = "systest";
-  return o;
 }
 
 /// Takes samples from `r` until `pred` holds for one or the wall limit passes.
@@ -83,7 +75,7 @@ TEST(SystemStack, LaneChangeMissionCompletesOverFastDds) {
 TEST(SystemStack, MalformedMessagesAreRejectedAndNothingCrashes) {
   const std::string m = mission_file("lane_change_0p1");
   Stack s("malformed", m, 2.0);
-  tp::bus::Bus bus(test_bus(s));
+  tp::bus::Bus bus(tp::systest::bus_options(s, "systest"));
   auto mission_w = bus.writer<tp::msg::Mission>(tp::bus::topic::kMission, tp::bus::qos::kMission);
   auto cmd_w =
       bus.writer<tp::msg::MissionCommand>(tp::bus::topic::kMissionCommand, tp::bus::qos::kCommands);
@@ -189,7 +181,7 @@ TEST(SystemStack, MalformedMessagesAreRejectedAndNothingCrashes) {
 TEST(SystemStack, KilledControllerStopsTheTracks) {
   const std::string m = mission_file("lane_change_0p1");
   Stack s("failsafe", m, 2.0);
-  tp::bus::Bus bus(test_bus(s));
+  tp::bus::Bus bus(tp::systest::bus_options(s, "systest"));
   auto truth_r = bus.reader<tp::msg::PlantTruth>(tp::bus::topic::kPlantTruth, tp::bus::qos::kState);
   ASSERT_TRUE(truth_r->wait_matched(1, 20s)) << logs(s);
   ASSERT_EQ(s.station({"upload", m}, 60s), 0) << logs(s);
@@ -218,7 +210,7 @@ TEST(SystemStack, KilledControllerStopsTheTracks) {
 TEST(SystemStack, AbortStopsTheTracks) {
   const std::string m = mission_file("lane_change_0p1");
   Stack s("abort", m, 2.0);
-  tp::bus::Bus bus(test_bus(s));
+  tp::bus::Bus bus(tp::systest::bus_options(s, "systest"));
   auto truth_r = bus.reader<tp::msg::PlantTruth>(tp::bus::topic::kPlantTruth, tp::bus::qos::kState);
   ASSERT_TRUE(truth_r->wait_matched(1, 20s)) << logs(s);
   ASSERT_EQ(s.station({"upload", m}, 60s), 0) << logs(s);

@@ -22,6 +22,7 @@
 #include "bus/bus.hpp"
 #include "bus/topics.hpp"
 #include "stack.hpp"
+#include "stack_bus.hpp"
 
 using namespace std::chrono_literals;
 using tp::systest::Process;
@@ -63,15 +64,6 @@ std::string write_mission() {
   return path;
 }
 
-tp::bus::BusOptions test_bus(const Stack& s) {
-  tp::bus::BusOptions o;
-  o.domain_id = s.domain();
-  o.profile_file = tp::systest::source_dir() + "/deploy/dds/trackpilot.xml";
-  o.vehicle_id = "tp1";
-  o.name = "systest";
-  return o;
-}
-
 struct Heard {
   Clock::time_point at;          // when the test's reader took it [wall]
   tp::time::Nanos stamp_ns = 0;  // the command's stamp [bus clock]
@@ -85,7 +77,7 @@ TEST(SystemStandby, StandbyControllerTakesOverWithinHalfASecondOfThePrimarysSigk
   const auto t0 = Clock::now();
   const std::string m = write_mission();
   Stack s("standby", m, 1.0);
-  tp::bus::Bus bus(test_bus(s));
+  tp::bus::Bus bus(tp::systest::bus_options(s, "systest"));
   // EXCLUSIVE like motor_io's (the bus sets it for this topic): it hears only the owner.
   auto cmd_r = bus.reader<tp::msg::TrackSpeedCommand>(tp::bus::topic::kTrackSpeedCommand,
                                                       tp::bus::qos::kCommands);

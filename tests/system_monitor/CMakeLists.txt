@@ -7,8 +7,8 @@ endif()
 
 foreach(name tshark types statistics)
   tp_add_gtest(NAME test_monitor_${name} LABEL system TIMEOUT 60
-               SOURCES test_monitor_${name}.cpp ${PROJECT_SOURCE_DIR}/tests/system/stack.cpp
-               LIBS tp_bus)
+               SOURCES test_monitor_${name}.cpp
+               LIBS tp_systest tp_bus)
   target_include_directories(test_monitor_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/system)
 endforeach()
 add_dependencies(test_monitor_tshark tp-plant tp-motor-io tp-fusion)
@@ -19,8 +19,8 @@ set_tests_properties(test_monitor_tshark test_monitor_types PROPERTIES RESOURCE_
 
 if(TARGET tp-cyclone-reader)
   tp_add_gtest(NAME test_monitor_cyclone LABEL system TIMEOUT 60
-               SOURCES test_monitor_cyclone.cpp ${PROJECT_SOURCE_DIR}/tests/system/stack.cpp
-               LIBS tp_bus)
+               SOURCES test_monitor_cyclone.cpp
+               LIBS tp_systest tp_bus)
   target_include_directories(test_monitor_cyclone PRIVATE ${PROJECT_SOURCE_DIR}/tests/system)
   add_dependencies(test_monitor_cyclone tp-plant tp-cyclone-reader)
 endif()

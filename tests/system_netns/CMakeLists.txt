@@ -6,7 +6,7 @@ add_executable(tp-netns-truth truth_recorder.cpp)
 target_link_libraries(tp-netns-truth PRIVATE tp_bus)
 
 tp_add_gtest(NAME test_system_netns LABEL system TIMEOUT 300
-             SOURCES test_system_netns.cpp netns.cpp ../system/stack.cpp LIBS nlohmann_json::nlohmann_json)
+             SOURCES test_system_netns.cpp LIBS tp_systest_netns nlohmann_json::nlohmann_json)
 target_compile_definitions(test_system_netns PRIVATE
                            TP_NETNS_TRUTH="$<TARGET_FILE:tp-netns-truth>")
 add_dependencies(test_system_netns tp-plant tp-motor-io tp-fusion tp-guidance tp-control tp-station

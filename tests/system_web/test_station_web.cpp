@@ -24,6 +24,7 @@
 #include "bus/topics.hpp"
 #include "guidance/mission.hpp"
 #include "stack.hpp"
+#include "stack_bus.hpp"
 
 using namespace std::chrono_literals;
 using json = nlohmann::json;
@@ -205,15 +206,6 @@ class WebDriver {
   std::string session_, last_error_;
 };
 
-tp::bus::BusOptions test_bus(const Stack& s) {
-  tp::bus::BusOptions o;
-  o.domain_id = s.domain();
-  o.profile_file = tp::systest::source_dir() + "/deploy/dds/trackpilot.xml";
-  o.vehicle_id = "tp1";
-  o.name = "systest_web";
-  return o;
-}
-
 std::vector<std::string> serve_argv(const std::vector<std::string>& common) {
   std::vector<std::string> a{tp::systest::bin_dir() + "/tp-station", "serve", "--port", "0"};
   a.insert(a.end(), common.begin(), common.end());
@@ -308,7 +300,7 @@ TEST(StationWeb, PageShowsTheVehicleAndDrivesTheMission) {
   ASSERT_TRUE(port) << logs();
   const std::string url = "http://127.0.0.1:" + std::to_string(*port) + "/";
 
-  tp::bus::Bus bus(test_bus(s));
+  tp::bus::Bus bus(tp::systest::bus_options(s, "systest_web"));
   auto nav_r = bus.reader<tp::msg::NavState>(tp::bus::topic::kNavState, tp::bus::qos::kState);
   auto status_r =
       bus.reader<tp::msg::PathStatus>(tp::bus::topic::kPathStatus, tp::bus::qos::kState);

@@ -235,6 +235,17 @@ function render(state) {
   setText('truth-y', t ? fmt(t.y_m, 3) : '-');
   setText('truth-yaw', t ? fmt(t.yaw_rad * DEG, 1) : '-');
 
+  // DDS Security: services running without it, certificates ending within 30 days.
+  const sec = state.security || {insecure: [], expiring: []};
+  const secMsgs = [];
+  if (sec.insecure.length) secMsgs.push('no DDS Security: ' + sec.insecure.join(', '));
+  for (const e of sec.expiring) {
+    secMsgs.push(e.days_left < 0 ? e.service + ' certificate (' + e.identity + ') has expired'
+        : e.service + ' certificate (' + e.identity + ') expires in ' + Math.floor(e.days_left) + ' days');
+  }
+  $('security').hidden = secMsgs.length === 0;
+  setText('security', secMsgs.join('; '));
+
   const ul = $('health');
   const seen = new Set();
   for (const h of state.health) {

@@ -1,5 +1,6 @@
 #include "station/web/view.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "bus/mission_convert.hpp"
@@ -156,9 +157,17 @@ json state_json(const Snapshot& s, const WebParams& wp, double link_timeout_s) {
                   {"steps", hs.h.steps()},
                   {"stamp_s", time::to_seconds(hs.h.hdr().stamp_ns())},
                   {"wall_age_s", wall_age(hs.wall, wall)},
-                  {"stale", wall_age(hs.wall, wall) > wp.stale_s}});
+                  {"stale", wall_age(hs.wall, wall) > wp.stale_s},
+                  {"identity", text(hs.h.identity().to_string())},
+                  {"identity_expires_s", hs.h.identity_expires_s()}});
   }
   j["health"] = hl;
+  const SecurityView sv = security_view(s.health, s.utc_s);
+  json exp = json::array();
+  for (const auto& e : sv.expiring)
+    exp.push_back(
+        {{"service", e.service}, {"identity", e.identity}, {"days_left", num(e.days_left)}});
+  j["security"] = {{"insecure", sv.insecure}, {"expiring", exp}};
   j["trail"] = trail_json(s.trail);
   j["truth_trail"] = trail_json(s.truth_trail);
   json e = json::array();
@@ -174,6 +183,23 @@ json state_json(const Snapshot& s, const WebParams& wp, double link_timeout_s) {
   j["commands"] = {"arm", "start", "pause", "resume", "abort", "disarm"};
   j["can_upload"] = s.can_upload;
   return j;
+}
+
+SecurityView security_view(const std::vector<std::pair<std::string, HealthSeen>>& health,
+                           std::int64_t utc_s, double warn_days) {
+  SecurityView v;
+  for (const auto& [name, hs] : health) {
+    const std::string id = text(hs.h.identity().to_string());
+    if (id.empty()) {
+      v.insecure.push_back(name);
+      continue;
+    }
+    const double days = static_cast<double>(hs.h.identity_expires_s() - utc_s) / 86400.0;
+    if (days < warn_days) v.expiring.push_back({name, id, days});
+  }
+  std::sort(v.expiring.begin(), v.expiring.end(),
+            [](const auto& a, const auto& b) { return a.days_left < b.days_left; });
+  return v;
 }
 
 std::string check(const msg::NavState& n, time::Nanos now, double future_s) {

@@ -87,7 +87,21 @@ struct Snapshot {
   std::map<std::string, std::uint64_t> refused_requests;  ///< by refusal reason
   nlohmann::json last_answer, answers;
   bool can_upload = false;
+  std::int64_t utc_s = 0;  ///< wall clock [s since 1970, UTC]: certificates end in UTC
 };
+
+/// DDS Security as the services' Health reports it (README, "DDS Security"): the services that
+/// run without it, and those whose certificate ends within `warn_days` of `utc_s`.
+struct SecurityView {
+  struct Expiring {
+    std::string service, identity;
+    double days_left;  ///< negative: expired
+  };
+  std::vector<std::string> insecure;
+  std::vector<Expiring> expiring;  ///< soonest first
+};
+SecurityView security_view(const std::vector<std::pair<std::string, HealthSeen>>& health,
+                           std::int64_t utc_s, double warn_days = 30.0);
 
 /// The body of GET /api/state.
 nlohmann::json state_json(const Snapshot& s, const WebParams& wp, double link_timeout_s);

@@ -26,10 +26,13 @@ find_package(fastrtps 2.9 REQUIRED)
 find_package(Threads REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-# Every object is instrumented; UB aborts (a finding) instead of printing and going on.
+# Every object is instrumented; UB aborts (a finding) instead of printing and going on. -O1 with
+# line tables, as libFuzzer's documentation builds: findings still name file:line, and this tree
+# builds in about a fifth less time than at -O2 -g.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -gline-tables-only -DNDEBUG")
 set(TP_FUZZ_SAN address,undefined)
 add_compile_options(-fsanitize=fuzzer-no-link,${TP_FUZZ_SAN} -fno-sanitize-recover=all
-                    -fno-omit-frame-pointer -g)
+                    -fno-omit-frame-pointer)
 add_link_options(-fsanitize=${TP_FUZZ_SAN})
 
 # Topic types, generated the way idl/CMakeLists.txt does it (the fuzz tree has its own copy).

@@ -371,10 +371,24 @@ TEST(RecorderRun, RebuildsTheMissionWindowFromTheRecording) {
       r.speed_m_s(0.1);
       b.push_back(sample_msg(id[type_name_of<msg::GuidanceReference>()], 20 + ns(t), r));
     }
+    // One navigation estimate, at t = 1.0 s, 0.15 m ahead of the truth.
+    msg::NavState nav;
+    nav.vehicle_id("tp1");
+    nav.hdr().stamp_ns(ns(1.0));
+    nav.pose().x_m(0.25);
+    nav.pose().y_m(0.01);
+    nav.valid(true);
+    b.push_back(sample_msg(id[type_name_of<msg::NavState>()], 30 + ns(1.0), nav));
     w.write(b);
   }
   BagReader bag(bag_path);
   const RunData run = load_run(bag);
+  // The estimate is compared with the truth only within kNavPairing_s of its stamp.
+  ASSERT_EQ(run.samples.size(), 5u);
+  EXPECT_DOUBLE_EQ(run.samples[0].est_x_m, 0.25);  // t = 1.0 s
+  EXPECT_DOUBLE_EQ(run.samples[1].est_x_m, 0.25);  // t = 1.5 s: 0.5 s later, still paired
+  EXPECT_DOUBLE_EQ(run.samples[2].est_x_m, 0.2);   // t = 2.0 s: the truth, no estimate
+  EXPECT_DOUBLE_EQ(run.samples[4].est_x_m, 0.3);   // t = 3.0 s
   EXPECT_EQ(run.mission.id, "m1");
   EXPECT_EQ(run.vehicle_id, "tp1");
   EXPECT_EQ(run.outcome, "completed");

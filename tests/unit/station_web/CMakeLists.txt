@@ -4,3 +4,7 @@ if(TARGET tp_station_web_guard)
   tp_add_gtest(NAME station_web_guard_test LABEL unit SOURCES test_guard.cpp
                LIBS tp_station_web_guard nlohmann_json::nlohmann_json)
 endif()
+if(TARGET tp_station_web)
+  tp_add_gtest(NAME station_web_security_view_test LABEL unit SOURCES test_security_view.cpp
+               LIBS tp_station_web)
+endif()

@@ -217,6 +217,7 @@ def main():
         "## System benchmarks",
         "",
         fragment(out, "bench_bus_chain.md", "bench_bus_chain (skipped with --quick)"),
+        fragment(out, "bench_crypto.md", "bench_crypto (skipped with --quick)"),
         fragment(out, "bench_loop_jitter.md", "bench_loop_jitter (skipped with --quick)"),
         fragment(out, "bench_system.md", "bench_system (skipped with --quick)"),
     ]

@@ -2,6 +2,9 @@
 # clock, with faults injected (signals, wall-clock steps, forged publishers, nftables and an NFQUEUE
 # delay tool across two network namespaces). Each scenario is its own ctest test, run one at a
 # time; deploy/fault-repeat.sh runs every one ten times and prints a table.
+# The probe, forger and delay tool run beside the services in timing-sensitive scenarios: built at
+# the project's -O2, not the tests' -O1, so they take no more CPU than they did.
+add_compile_options($<$<CONFIG:RelWithDebInfo,Release>:-O2>)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(NFQ REQUIRED IMPORTED_TARGET libnetfilter_queue)

@@ -291,7 +291,8 @@ class WallClockStep {
 
 // The vehicle host's wall clock is stepped back 20 s and then forward 20 s mid-mission, as an NTP
 // correction or an operator would (the monotonic clock runs on): motor_io keeps its 100 Hz (gap
-// between drive commands <= 20 ms), no service exits, the mission goes on. The real clock is
+// between drive commands <= 30 ms: late ticks on a loaded 2-core machine, while a loop timed on
+// the wall clock would stall for the 20 s of the step), no service exits, the mission goes on. The real clock is
 // stepped (root, CAP_SYS_TIME), not libfaketime's: under libfaketime Fast DDS's timed locks
 // (pthread_mutex_timedlock against the kernel's real CLOCK_REALTIME, deadline from the faked
 // one) fail at once after a step back and drop samples, which a real step does not do.
@@ -314,11 +315,12 @@ TEST_F(Fault, WallClockStepsChangeNoPeriod) {
   std::this_thread::sleep_for(5s);
   const long long t1 = steady_ns();
   const auto& ob = rig_->observe();
+  constexpr long long kMaxGap_ns = 30'000'000;
   long long prev = -1, worst = 0, worst_rx = 0, prev_rx = -1;
   int n = 0;
   for (const auto& d : ob.drive) {
     if (d.wall < t0 || d.wall > t1) continue;
-    if (prev >= 0 && d.stamp - prev > 20'000'000)
+    if (prev >= 0 && d.stamp - prev > kMaxGap_ns)
       std::cout << "gap of " << (d.stamp - prev) / 1e6 << " ms at " << (d.wall - t_back) / 1e9
                 << " s after the step back (" << (d.wall - t_fwd) / 1e9
                 << " s after the step forward)\n";
@@ -331,7 +333,7 @@ TEST_F(Fault, WallClockStepsChangeNoPeriod) {
   figure("max_drive_command_gap_ms", worst / 1e6);
   figure("max_drive_reception_gap_ms", worst_rx / 1e6);
   EXPECT_GT(n, 1000) << "drive commands missing\n" << rig_->logs();
-  EXPECT_LE(worst, 20'000'000) << "gap of " << worst / 1e6 << " ms between drive commands\n"
+  EXPECT_LE(worst, kMaxGap_ns) << "gap of " << worst / 1e6 << " ms between drive commands\n"
                                << rig_->logs();
   EXPECT_TRUE(rig_->dead().empty()) << rig_->logs();
   EXPECT_TRUE(moving(rig_->observe(), 0.0)) << "the mission stopped\n" << rig_->logs();

@@ -1,5 +1,8 @@
 # Across hosts: the vehicle and surface hosts in two network namespaces (needs root, iproute2,
 # nftables; skipped otherwise), and checks of the deploy DDS profiles (no root needed).
+# The truth recorder runs beside the services in timing-sensitive scenarios: built at the
+# project's -O2, not the tests' -O1, so it takes no more CPU than it did.
+add_compile_options($<$<CONFIG:RelWithDebInfo,Release>:-O2>)
 find_package(nlohmann_json REQUIRED)
 
 add_executable(tp-netns-truth truth_recorder.cpp)

@@ -292,9 +292,9 @@ class WallClockStep {
 // The vehicle host's wall clock is stepped back 20 s and then forward 20 s mid-mission, as an NTP
 // correction or an operator would (the monotonic clock runs on): motor_io keeps its 100 Hz (gap
 // between drive commands <= 30 ms: late ticks on a loaded 2-core machine, while a loop timed on
-// the wall clock would stall for the 20 s of the step), no service exits, the mission goes on. The real clock is
-// stepped (root, CAP_SYS_TIME), not libfaketime's: under libfaketime Fast DDS's timed locks
-// (pthread_mutex_timedlock against the kernel's real CLOCK_REALTIME, deadline from the faked
+// the wall clock would stall for the 20 s of the step), no service exits, the mission goes on. The
+// real clock is stepped (root, CAP_SYS_TIME), not libfaketime's: under libfaketime Fast DDS's timed
+// locks (pthread_mutex_timedlock against the kernel's real CLOCK_REALTIME, deadline from the faked
 // one) fail at once after a step back and drop samples, which a real step does not do.
 TEST_F(Fault, WallClockStepsChangeNoPeriod) {
   {

@@ -115,6 +115,14 @@ class SampleAge {
   void taken(time::Nanos bus_now, time::Nanos stamp);
   /// +infinity before any sample.
   double age_s(time::Nanos bus_now) const;
+  /// Age within `timeout_s` of wall time: T at real time, T x N bus seconds at N x real time,
+  /// the limit stamp_policy() gives a sample on arrival and motor_io's wall scale. A bus-second
+  /// timeout would undo what the gate let in: in free-running simulation the processes' clocks
+  /// spread by their wall delays x N, so a sample arriving 0.2 s (wall) late at 3x is 0.6 bus
+  /// seconds old on arrival, and a 0.5 s navigation timeout paused a running mission as "nav lost".
+  bool fresh(time::Nanos bus_now, double timeout_s, const time::Clock& clock) const {
+    return age_s(bus_now) <= timeout_s * clock.real_time_factor();
+  }
   bool any() const { return stamp_ >= 0; }
 
  private:

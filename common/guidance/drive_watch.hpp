@@ -31,17 +31,22 @@ class DriveWatch {
     }
   }
 
+  /// Free-running simulation at N x real time: the timeout and the grace hold in wall time, N x
+  /// as many clock seconds (MotorIoStep::set_wall_scale's rule). 1 on a vehicle.
+  void set_wall_scale(double k) { scale_ = k >= 1.0 ? k : 1.0; }
+
   /// Sets extras.drive_stopped and extras.drive_silent for a step at now_s [s]; `running`: the
   /// executor is in state Running before this step.
   void judge(double now_s, bool running, StepExtras& extras) {
     if (running && !was_running_) latched_s_ = now_s;
     was_running_ = running;
-    extras.drive_stopped = latched_ && now_s - latched_s_ > grace_s_;
-    extras.drive_silent = !(now_s - odometry_s_ <= odometry_timeout_s_);
+    extras.drive_stopped = latched_ && now_s - latched_s_ > grace_s_ * scale_;
+    extras.drive_silent = !(now_s - odometry_s_ <= odometry_timeout_s_ * scale_);
   }
 
  private:
   double odometry_timeout_s_, grace_s_;
+  double scale_ = 1.0;
   double odometry_s_ = -std::numeric_limits<double>::infinity();
   double latched_s_ = 0;
   bool latched_ = false, was_running_ = false;

@@ -69,9 +69,9 @@ class ControlNode {
     std::string why_not;
     if (!nav_ || !nav_->valid()) {
       why_not = "no valid navigation";
-    } else if (nav_age_.age_s(now) > p_.nav_timeout_s) {
+    } else if (!nav_age_.fresh(now, p_.nav_timeout_s, ctx_.clock)) {
       why_not = "navigation stale";
-    } else if (!ref_ || ref_age_.age_s(now) > p_.reference_timeout_s) {
+    } else if (!ref_ || !ref_age_.fresh(now, p_.reference_timeout_s, ctx_.clock)) {
       why_not = "no fresh guidance reference";
     } else if (!ref_->active()) {
       why_not = "idle";

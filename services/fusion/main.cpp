@@ -1,7 +1,8 @@
 // tp-fusion: the odometry-fusion EKF (track encoders + rate gyro + absolute pose fixes).
-// Each step: take every encoder, gyro and fix sample since the last step, feed them to the
-// filter in stamp order (late fixes are replayed inside the filter), publish the state
-// predicted to now and health.
+// Each step: take every encoder, gyro and fix sample since the last step, check each, feed them
+// to the DDS-free core (tp::estimation::FusionStep, the one tp-sil and the bench runner call) in
+// stamp order (late fixes are replayed inside the filter), publish the state predicted to now
+// and health.
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -10,8 +11,7 @@
 #include "bus/service.hpp"
 #include "bus/topics.hpp"
 #include "config/process_config.hpp"
-#include "estimation/nav_validity.hpp"
-#include "estimation/track_ekf.hpp"
+#include "estimation/fusion_step.hpp"
 #include "safety/input_check.hpp"
 
 namespace {
@@ -23,8 +23,7 @@ class FusionNode {
   FusionNode(tp::bus::ServiceContext& ctx, const FusionServiceParams& p)
       : ctx_(ctx),
         p_(p),
-        ekf_(p.vehicle, p.ekf),
-        validity_(p.valid_after_fixes),
+        core_(p.vehicle, p.ekf, p.valid_after_fixes),
         health_(ctx.bus, ctx.service),
         gate_(monitor_, ctx.bus.vehicle_id()) {
     auto& b = ctx.bus;
@@ -91,22 +90,14 @@ class FusionNode {
     std::string problem;
     for (const auto& s : in) {
       if (const auto* o = std::get_if<tp::msg::TrackOdometry>(&s)) {
-        ekf_.on_tracks(o->hdr().stamp_ns(), o->left_rad_s(), o->right_rad_s());
+        core_.on_tracks(o->hdr().stamp_ns(), o->left_rad_s(), o->right_rad_s());
       } else if (const auto* g = std::get_if<tp::msg::YawRate>(&s)) {
-        if (ekf_.on_gyro(g->hdr().stamp_ns(), g->rate_rad_s()) ==
-            tp::estimation::InputStatus::Accepted) {
-          last_gyro_ = g->rate_rad_s();
-          last_gyro_stamp_ = g->hdr().stamp_ns();
-        }
+        core_.on_gyro(g->hdr().stamp_ns(), g->rate_rad_s());
       } else if (const auto* f = std::get_if<tp::msg::PoseFix>(&s)) {
         std::array<double, 9> cov;
         std::copy(f->cov().begin(), f->cov().end(), cov.begin());
-        const auto r = ekf_.on_fix(f->hdr().stamp_ns(), f->pose().x_m(), f->pose().y_m(),
-                                   f->pose().yaw_rad(), cov);
-        using tp::estimation::FixStatus;
-        if (r.status == FixStatus::Reinitialised) validity_.on_fix(false);  // a jump: count anew
-        validity_.on_fix(r.status == FixStatus::Accepted || r.status == FixStatus::Initialised ||
-                         r.status == FixStatus::Reinitialised);
+        const auto r = core_.on_fix(f->hdr().stamp_ns(), f->pose().x_m(), f->pose().y_m(),
+                                    f->pose().yaw_rad(), cov);
         if (r.status == tp::estimation::FixStatus::RejectedGate ||
             r.status == tp::estimation::FixStatus::RejectedInvalid ||
             r.status == tp::estimation::FixStatus::RejectedStale) {
@@ -114,19 +105,18 @@ class FusionNode {
         }
       }
     }
-    if (!ekf_.initialised()) {
+    const auto sol = core_.publish_at(now);
+    if (!sol) {
       health_.step(now);
       return;
     }
-    const auto e = ekf_.estimate_at(now);
+    const auto& e = sol->estimate;
     tp::msg::NavState n;
     n.pose().x_m(e.x_m);
     n.pose().y_m(e.y_m);
     n.pose().yaw_rad(e.yaw_rad);
     n.speed_m_s(e.speed_m_s);
-    // The gyro (bias removed) is the better yaw rate while it is fresh; the kinematic one else.
-    const bool gyro_fresh = tp::bus::age_s(now, last_gyro_stamp_) < 0.2;
-    n.yaw_rate_rad_s(gyro_fresh ? last_gyro_ - e.gyro_bias_rad_s : e.yaw_rate_rad_s);
+    n.yaw_rate_rad_s(sol->yaw_rate_rad_s);
     n.slip_left(e.slip_left);
     n.slip_right(e.slip_right);
     n.gyro_bias_rad_s(e.gyro_bias_rad_s);
@@ -134,15 +124,16 @@ class FusionNode {
       for (int c = 0; c < 3; ++c) n.cov()[r * 3 + c] = e.covariance[r * 6 + c];
     }
     n.since_fix_s(e.time_since_fix_s);
-    const bool valid = validity_.update(e.valid);
+    const bool valid = sol->valid;
     n.valid(valid);
     nav_w_->publish(n, now);
     if (!e.valid) {
       health_.set(tp::msg::HEALTH_ERROR, "estimate invalid: no fix for too long");
     } else if (!valid) {
       health_.set(tp::msg::HEALTH_WARN,
-                  "navigation not yet valid: " + std::to_string(validity_.accepted_run()) + " of " +
-                      std::to_string(validity_.required()) + " consecutive fixes accepted");
+                  "navigation not yet valid: " + std::to_string(core_.validity().accepted_run()) +
+                      " of " + std::to_string(core_.validity().required()) +
+                      " consecutive fixes accepted");
     } else if (e.time_since_fix_s > p_.fix_warn_s) {
       health_.set(tp::msg::HEALTH_WARN, "no pose fix accepted for " +
                                             std::to_string(static_cast<int>(e.time_since_fix_s)) +
@@ -159,8 +150,7 @@ class FusionNode {
 
   tp::bus::ServiceContext& ctx_;
   FusionServiceParams p_;
-  tp::estimation::TrackEkf ekf_;
-  tp::estimation::NavValidity validity_;
+  tp::estimation::FusionStep core_;
   tp::bus::HealthReporter health_;
   std::unique_ptr<tp::bus::Reader<tp::msg::TrackOdometry>> odo_r_;
   std::unique_ptr<tp::bus::Reader<tp::msg::YawRate>> gyro_r_;
@@ -169,8 +159,6 @@ class FusionNode {
   static constexpr double kMaxSensorAge_s = 10.0;  ///< older on arrival: stale, not replayed
   tp::safety::InputMonitor monitor_;
   tp::safety::InputGate gate_;
-  double last_gyro_ = 0;
-  tp::time::Nanos last_gyro_stamp_ = -1;
 };
 
 }  // namespace

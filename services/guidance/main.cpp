@@ -9,6 +9,7 @@
 #include "bus/service.hpp"
 #include "bus/topics.hpp"
 #include "config/process_config.hpp"
+#include "guidance/drive_watch.hpp"
 #include "safety/input_check.hpp"
 
 namespace {
@@ -72,6 +73,7 @@ class GuidanceNode {
         p_(p),
         exec_(p.guidance, p.executor),
         health_(ctx.bus, ctx.service),
+        drive_watch_(p.odometry_timeout_s),
         gate_(monitor_, ctx.bus.vehicle_id()) {
     auto& b = ctx.bus;
     mission_r_ =
@@ -115,7 +117,7 @@ class GuidanceNode {
   }
 
   bool nav_ok(tp::time::Nanos now) const {
-    return nav_ && nav_->valid() && nav_age_.age_s(now) <= p_.nav_timeout_s;
+    return nav_ && nav_->valid() && nav_age_.fresh(now, p_.nav_timeout_s, ctx_.clock);
   }
 
   void step(tp::time::Nanos now) {
@@ -138,13 +140,7 @@ class GuidanceNode {
       if (!gate_.check(topic::kTrackOdometry, o.vehicle_id().to_string(), o.hdr().stamp_ns(), now,
                        policy(p_.odometry_timeout_s)))
         continue;
-      odo_age_.taken(now, o.hdr().stamp_ns());
-      if (!o.latched()) {
-        drive_latched_ = false;
-      } else if (!drive_latched_) {
-        drive_latched_ = true;
-        latched_age_.taken(now, now);
-      }
+      drive_watch_.on_odometry(o.latched(), tp::time::to_seconds(now));
     }
     for (const auto& m : mission_r_->take()) {
       if (m.vehicle_id().to_string() != ctx_.bus.vehicle_id()) {
@@ -211,14 +207,10 @@ class GuidanceNode {
     const double link_age = link_age_.any() ? std::max(0.0, link_age_.age_s(now)) : 0.0;
     tp::guidance::StepExtras extras;
     extras.region = &p_.region;
-    // A latch motor_io has held for kDriveLatchGrace_s since the later of the latch and the start
-    // of running: the operator's start or resume needs one status cycle to reach motor_io and
-    // clear its startup latch.
-    const bool running = exec_.state() == tp::guidance::State::Running;
-    if (running && !was_running_) latched_age_.taken(now, now);
-    was_running_ = running;
-    extras.drive_stopped = drive_latched_ && latched_age_.age_s(now) > kDriveLatchGrace_s;
-    extras.drive_silent = odo_age_.age_s(now) > p_.odometry_timeout_s;
+    // motor_io latched or silent (the DDS-free rule tp-sil and the bench runner call).
+    drive_watch_.set_wall_scale(ctx_.clock.real_time_factor());
+    drive_watch_.judge(tp::time::to_seconds(now), exec_.state() == tp::guidance::State::Running,
+                       extras);
     if (nav_) extras.slip = 0.5 * (std::abs(nav_->slip_left()) + std::abs(nav_->slip_right()));
     const auto out =
         exec_.step(x, y, yaw, nav_valid, dt > 0 ? dt : 1.0 / p_.rate_hz, link_age, extras);
@@ -284,12 +276,10 @@ class GuidanceNode {
   std::unique_ptr<tp::bus::Writer<tp::msg::GuidanceReference>> ref_w_;
   std::unique_ptr<tp::bus::Writer<tp::msg::PathStatus>> status_w_;
   std::optional<tp::msg::NavState> nav_;
-  tp::time::Nanos last_echo_ = 0;  // newest PathStatus stamp a station echoed back
-  tp::bus::SampleAge nav_age_, link_age_, odo_age_;  // timeouts that hold at any sim speed
-  static constexpr double kDriveLatchGrace_s = 0.5;
+  tp::time::Nanos last_echo_ = 0;          // newest PathStatus stamp a station echoed back
+  tp::bus::SampleAge nav_age_, link_age_;  // timeouts that hold at any sim speed
   static constexpr double kNoAgeLimit_s = 1e9;
-  bool drive_latched_ = false, was_running_ = false;
-  tp::bus::SampleAge latched_age_;  // since motor_io's odometry first said latched
+  tp::guidance::DriveWatch drive_watch_;
   tp::safety::InputMonitor monitor_;
   tp::safety::InputGate gate_;
   std::uint32_t last_command_id_ = 0;

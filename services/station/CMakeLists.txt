@@ -27,7 +27,7 @@ add_custom_command(
 # own for the unit tests (tests/unit/station_web).
 add_library(tp_station_web_guard STATIC web/guard.cpp)
 target_include_directories(tp_station_web_guard PUBLIC ${PROJECT_SOURCE_DIR}/services)
-add_library(tp_station_web STATIC web.cpp web/params.cpp web/view.cpp
+add_library(tp_station_web STATIC web.cpp readiness.cpp web/params.cpp web/view.cpp
                                ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
 target_include_directories(tp_station_web PUBLIC ${PROJECT_SOURCE_DIR}/services)
 target_link_libraries(tp_station_web PUBLIC tp_station_web_guard tp_bus tp_eval

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "drive/motor_io_step.hpp"
+#include "station/readiness.hpp"
 #include "station/station_impl.hpp"
 
 namespace tp::station {
@@ -266,18 +267,14 @@ bool Station::Impl::wait_guidance() {
 
 std::vector<std::string> Station::Impl::missing_vehicle_endpoints() {
   poll_health();
-  std::vector<std::string> out;
-  if (const int n = cmd_w->matched(); n < 2)
-    out.push_back("MissionCommand readers " + std::to_string(n) + " of 2 (guidance, motor_io)");
-  if (mission_w->matched() < 1) out.push_back("Mission reader (guidance)");
-  if (status_r->matched() < 1) out.push_back("PathStatus writer (guidance)");
-  if (nav_r->matched() < 1) out.push_back("NavState writer (fusion)");
-  if (drive_r->matched() < 1) out.push_back("TrackOdometry writer (motor_io)");
-  std::string silent;
-  for (const char* s : {"motor_io", "fusion", "guidance", "control"})
-    if (!health.count(s)) silent += std::string(silent.empty() ? "" : ", ") + s;
-  if (!silent.empty()) out.push_back("Health of " + silent);
-  return out;
+  VehicleEndpoints e;
+  e.command_readers = cmd_w->matched();
+  e.mission_readers = mission_w->matched();
+  e.status_writers = status_r->matched();
+  e.nav_writers = nav_r->matched();
+  e.drive_writers = drive_r->matched();
+  return station::missing_vehicle_endpoints(
+      e, [&](const std::string& s) { return health.count(s) > 0; });
 }
 
 bool Station::Impl::wait_vehicle_endpoints(std::uint8_t command) {
@@ -292,8 +289,7 @@ bool Station::Impl::wait_vehicle_endpoints(std::uint8_t command) {
                   << bus::command_name(command) << "\n";
       return true;
     }
-    std::string line;
-    for (const auto& m : missing) line += (line.empty() ? "" : "; ") + m;
+    const std::string line = join_missing(missing);
     if (line != last) {
       std::cerr << "station: " << bus::command_name(command)
                 << " refused: not yet matched: " << line << "\n";
@@ -311,9 +307,7 @@ bool Station::Impl::wait_vehicle_endpoints(std::uint8_t command) {
 
 bool Station::Impl::command_and_wait(std::uint8_t command, const std::string& mission_id) {
   // The vehicle moves on these: only once every vehicle endpoint is there to act and report.
-  if ((command == msg::CMD_ARM || command == msg::CMD_START || command == msg::CMD_RESUME) &&
-      !wait_vehicle_endpoints(command))
-    return false;
+  if (needs_ready_vehicle(command) && !wait_vehicle_endpoints(command)) return false;
   // A command carries its issue time on the vehicle's clock; until the station knows that clock
   // (its bus clock started, or a PathStatus heard) the stamp would be refused as expired.
   if (!vehicle_time.known(ctx.clock)) {

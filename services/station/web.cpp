@@ -23,6 +23,7 @@
 #include "bus/bus_clock.hpp"
 #include "bus/mission_convert.hpp"
 #include "bus/topics.hpp"
+#include "station/readiness.hpp"
 #include "station/web/guard.hpp"
 #include "station/web/view.hpp"
 
@@ -83,6 +84,8 @@ struct WebServer::Impl {
   std::unique_ptr<bus::Reader<msg::GuidanceReference>> ref_r;
   std::unique_ptr<bus::Reader<msg::PlantTruth>> truth_r;
   std::unique_ptr<bus::Reader<msg::Mission>> mission_r;
+  /// Never read: its match count tells whether motor_io's odometry reaches the station.
+  std::unique_ptr<bus::Reader<msg::TrackOdometry>> drive_r;
 
   struct BusMission {
     MissionPtr m;
@@ -149,6 +152,7 @@ struct WebServer::Impl {
         b.reader<msg::GuidanceReference>(bus::topic::kGuidanceReference, bus::qos::kState, false);
     truth_r = b.reader<msg::PlantTruth>(bus::topic::kPlantTruth, bus::qos::kState, false);
     mission_r = b.reader<msg::Mission>(bus::topic::kMission, bus::qos::kMission, false);
+    drive_r = b.reader<msg::TrackOdometry>(bus::topic::kTrackOdometry, bus::qos::kSensors, false);
     for (const char* t :
          {bus::topic::kNavState, bus::topic::kPlantTruth, bus::topic::kGuidanceReference,
           bus::topic::kPathStatus, bus::topic::kHealth, bus::topic::kMission})
@@ -500,6 +504,28 @@ struct WebServer::Impl {
              {"error", "no guidance on domain " + std::to_string(ctx.bus.domain_id()) +
                            " for vehicle '" + text(ctx.bus.vehicle_id()) + "'"}});
       return;
+    }
+    if (needs_ready_vehicle(it->second)) {
+      std::vector<std::string> missing;
+      {
+        VehicleEndpoints e;
+        e.command_readers = cmd_w->matched();
+        // mission_r, in this participant, is one of the readers mission_w matches.
+        e.mission_readers = std::max(0, mission_w->matched() - 1);
+        e.status_writers = status_r->matched();
+        e.nav_writers = nav_r->matched();
+        e.drive_writers = drive_r->matched();
+        std::lock_guard<std::mutex> lk(m);
+        missing = station::missing_vehicle_endpoints(
+            e, [&](const std::string& s) { return health.count(s) > 0; });
+      }
+      if (!missing.empty()) {
+        reply(res, 503,
+              {{"accepted", false},
+               {"command", name},
+               {"error", name + " refused: not yet matched: " + join_missing(missing)}});
+        return;
+      }
     }
     Pending p{name, 0, "", 0, 0, {}};
     {

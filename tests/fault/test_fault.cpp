@@ -492,6 +492,29 @@ TEST_F(Fault, MissionPastTheRegionStopsInsideTheMargin) {
   EXPECT_LT(x_after, 3.3) << rig_->logs();
 }
 
+// Guidance's own operating region ends at x = 3.0 m while the station's (the bed) holds the whole
+// lane change: the station sends the mission, guidance refuses it on arrival, naming the region,
+// and the tracks never turn.
+TEST_F(Fault, MissionPastGuidancesRegionIsRefusedOnTheVehicle) {
+  RigOptions o;
+  o.extra["guidance"] = {"--set", "region.x_max_m=3.0"};
+  make(o);
+  rig_->start();
+  ASSERT_TRUE(rig_->wait_ready(60s)) << "the vehicle did not come up\n" << rig_->logs();
+  const long long t0 = steady_ns();
+  run_ = rig_->station({"run", rig_->mission_file(), "--out", rig_->dir() + "/run", "--force"},
+                       "station.log");
+  const auto rc = run_->wait(60s);
+  ASSERT_TRUE(rc.has_value()) << "the station did not give up\n" << rig_->logs();
+  EXPECT_NE(*rc, 0) << rig_->logs();
+  const std::string glog = Rig::slurp(rig_->dir() + "/guidance.log");
+  EXPECT_NE(glog.find("rejected"), std::string::npos) << glog;
+  EXPECT_NE(glog.find("region"), std::string::npos) << glog;
+  const auto& ob = rig_->observe();
+  EXPECT_LT(max_omega(ob, t0), kStill) << "the tracks turned\n" << rig_->logs();
+  EXPECT_LT(max_drive(ob, t0), kStill) << "a drive command went out";
+}
+
 // --- a run far off its path is not "completed" -------------------------------------------------
 
 // The station judges the run against its limits: with station.degraded_cross_track_m at 2 mm a

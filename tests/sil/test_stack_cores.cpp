@@ -82,4 +82,24 @@ TEST(DriveWatch, SilentAfterTheOdometryTimeout) {
   EXPECT_TRUE(x.drive_silent);
 }
 
+TEST(DriveWatch, AtNTimesRealTimeTheLimitsHoldInWallTime) {
+  tp::guidance::DriveWatch w(1.0, 0.5);
+  w.set_wall_scale(3.0);  // free-running simulation at 3x: 3 clock seconds per wall second
+  tp::guidance::StepExtras x;
+  w.on_odometry(false, 10.0);
+  w.judge(12.9, true, x);
+  EXPECT_FALSE(x.drive_silent) << "2.9 clock s = 0.97 wall s";
+  w.judge(13.1, true, x);
+  EXPECT_TRUE(x.drive_silent);
+  w.on_odometry(true, 13.1);
+  w.judge(14.5, true, x);
+  EXPECT_FALSE(x.drive_stopped) << "latched 1.4 clock s = 0.47 wall s";
+  w.judge(14.7, true, x);
+  EXPECT_TRUE(x.drive_stopped);
+  w.set_wall_scale(0.2);  // below real time: never tighter than the limits themselves
+  w.on_odometry(false, 20.0);
+  w.judge(20.9, true, x);
+  EXPECT_FALSE(x.drive_silent);
+}
+
 }  // namespace

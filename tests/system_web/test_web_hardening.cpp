@@ -108,6 +108,18 @@ struct Vehicle {
   std::unique_ptr<tp::bus::Reader<msg::MissionCommand>> cmd_r =
       bus.reader<msg::MissionCommand>(topic::kMissionCommand, qos::kCommands);
 
+  /// The rest of what the web waits for before it sends arm, start or resume: motor_io's command
+  /// reader and odometry, guidance's mission reader, and Health of every vehicle service.
+  std::unique_ptr<tp::bus::Reader<msg::MissionCommand>> motor_io_cmd_r;
+  std::unique_ptr<tp::bus::Reader<msg::Mission>> mission_r;
+  std::unique_ptr<tp::bus::Writer<msg::TrackOdometry>> odo_w;
+  void announce_vehicle() {
+    motor_io_cmd_r = bus.reader<msg::MissionCommand>(topic::kMissionCommand, qos::kCommands);
+    mission_r = bus.reader<msg::Mission>(topic::kMission, qos::kMission);
+    odo_w = bus.writer<msg::TrackOdometry>(topic::kTrackOdometry, qos::kSensors);
+    for (const char* s : {"motor_io", "fusion", "guidance", "control"}) health(s, "");
+  }
+
   bool matched(std::chrono::milliseconds t) {
     return ref_w->wait_matched(1, t) && nav_w->wait_matched(1, t) && status_w->wait_matched(1, t) &&
            health_w->wait_matched(1, t) && cmd_r->wait_matched(1, t);
@@ -401,6 +413,25 @@ TEST(WebHardening, ForeignPostsDoNotArm) {
   ASSERT_EQ(t.status, 200);
   EXPECT_GE(t.body["refused_requests"].value("token", 0), 3) << t.body["refused_requests"];
   EXPECT_GE(t.body["refused_requests"].value("origin", 0), 2) << t.body["refused_requests"];
+
+  // The page's request while the vehicle is not all there: refused, naming what is missing.
+  auto early = cli.Post("/api/command/arm", {{"Origin", "http://" + host}, {"X-TP-Token", token}},
+                        "{}", "application/json");
+  ASSERT_TRUE(early);
+  EXPECT_EQ(early->status, 503) << early->body;
+  for (const char* want : {"MissionCommand readers 1 of 2", "Mission reader (guidance)",
+                           "TrackOdometry writer (motor_io)", "Health of motor_io, fusion"})
+    EXPECT_NE(early->body.find(want), std::string::npos) << want << " in " << early->body;
+  v.announce_vehicle();
+  ASSERT_TRUE(eventually(
+      [&] {
+        const Timed s = get_state(cli);
+        return s.body["health"].size() >= 4;
+      },
+      10s))
+      << "the web never heard the vehicle's Health";
+  ASSERT_TRUE(v.motor_io_cmd_r->wait_matched(1, 10s) && v.mission_r->wait_matched(1, 10s) &&
+              v.odo_w->wait_matched(1, 10s));
 
   // The page's request: same Origin, the token, JSON. Accepted, sent, answered by "guidance".
   std::atomic<bool> playing{true};

@@ -8,3 +8,7 @@ if(TARGET tp_station_web)
   tp_add_gtest(NAME station_web_security_view_test LABEL unit SOURCES test_security_view.cpp
                LIBS tp_station_web)
 endif()
+if(TARGET tp_station_web)
+  tp_add_gtest(NAME station_readiness_test LABEL unit SOURCES test_readiness.cpp
+               LIBS tp_station_web)
+endif()

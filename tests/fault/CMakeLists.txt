@@ -46,6 +46,7 @@ set(_fault_tests
     Fault.WallClockStepsChangeNoPeriod
     Fault.PoisonedSamplesOnEveryTopicAreRejected
     Fault.MissionPastTheRegionStopsInsideTheMargin
+    Fault.MissionPastGuidancesRegionIsRefusedOnTheVehicle
     Fault.RunBeyondTheToleranceIsReportedDegraded
     Fault/Partition.PausesWithinTheLinkTimeoutAndStaysPausedUntilResume/SurfaceToVehicle
     Fault/Partition.PausesWithinTheLinkTimeoutAndStaysPausedUntilResume/VehicleToSurface

@@ -508,8 +508,8 @@ TEST_F(Fault, MissionPastGuidancesRegionIsRefusedOnTheVehicle) {
   ASSERT_TRUE(rc.has_value()) << "the station did not give up\n" << rig_->logs();
   EXPECT_NE(*rc, 0) << rig_->logs();
   const std::string glog = Rig::slurp(rig_->dir() + "/guidance.log");
-  EXPECT_NE(glog.find("rejected"), std::string::npos) << glog;
-  EXPECT_NE(glog.find("region"), std::string::npos) << glog;
+  EXPECT_NE(glog.find("rejected: mission '"), std::string::npos) << glog;
+  EXPECT_NE(glog.find("is outside the operating region"), std::string::npos) << glog;
   const auto& ob = rig_->observe();
   EXPECT_LT(max_omega(ob, t0), kStill) << "the tracks turned\n" << rig_->logs();
   EXPECT_LT(max_drive(ob, t0), kStill) << "a drive command went out";

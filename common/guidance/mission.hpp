@@ -86,6 +86,14 @@ struct Mission {
   LinkLossPolicy link_loss = LinkLossPolicy::Stop;
   double link_loss_timeout_s = 5.0;
   std::optional<Pose2> start;  ///< where a simulator places the vehicle; not used by guidance
+  /// What the station accepts as a good run of this mission (YAML `tolerance:`): a run that
+  /// reaches the end with a larger max cross-track or navigation error (against truth, in
+  /// simulation) is "degraded". Unset: the station's station.degraded_* limits. Station-side
+  /// only: not carried on the Mission topic.
+  struct Tolerance {
+    std::optional<double> cross_track_m;  ///< (0, 100] m
+    std::optional<double> nav_error_m;    ///< (0, 100] m
+  } tolerance;
 
   /// The LOS distance K*L [m] (Delta of the tangent law).
   double lookahead_m() const { return los_k * vehicle_length_m; }

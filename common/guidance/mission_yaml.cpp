@@ -110,7 +110,7 @@ class Reader {
   Mission mission(const YAML::Node& root) const {
     check_keys(root, "the mission",
                {"id", "description", "law", "los_k", "vehicle_length_m", "accept_radius_m",
-                "link_loss", "start", "waypoints"});
+                "link_loss", "start", "tolerance", "waypoints"});
     for (const char* key : {"id", "los_k", "vehicle_length_m", "waypoints"}) {
       if (!root[key]) {
         fail(root, std::string("missing required key '") + key + "'");
@@ -148,6 +148,18 @@ class Reader {
       if (ll["timeout_s"]) {
         m.link_loss_timeout_s = number(ll["timeout_s"], "link_loss.timeout_s");
       }
+    }
+    if (const auto tol = root["tolerance"]) {
+      check_keys(tol, "tolerance", {"cross_track_m", "nav_error_m"});
+      const auto limit = [&](const char* key) -> std::optional<double> {
+        if (!tol[key]) return std::nullopt;
+        const std::string what = std::string("tolerance.") + key;
+        const double v = number(tol[key], what);
+        if (!(v > 0 && v <= 100)) fail(tol[key], what + " must be in (0, 100] m");
+        return v;
+      };
+      m.tolerance.cross_track_m = limit("cross_track_m");
+      m.tolerance.nav_error_m = limit("nav_error_m");
     }
     if (const auto st = root["start"]) {
       check_keys(st, "start", {"x_m", "y_m", "yaw_rad"});
@@ -277,6 +289,14 @@ std::string to_yaml(const Mission& m) {
     e << YAML::Key << "x_m" << YAML::Value << m.start->x_m;
     e << YAML::Key << "y_m" << YAML::Value << m.start->y_m;
     e << YAML::Key << "yaw_rad" << YAML::Value << m.start->yaw_rad << YAML::EndMap;
+  }
+  if (m.tolerance.cross_track_m || m.tolerance.nav_error_m) {
+    e << YAML::Key << "tolerance" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    if (m.tolerance.cross_track_m)
+      e << YAML::Key << "cross_track_m" << YAML::Value << *m.tolerance.cross_track_m;
+    if (m.tolerance.nav_error_m)
+      e << YAML::Key << "nav_error_m" << YAML::Value << *m.tolerance.nav_error_m;
+    e << YAML::EndMap;
   }
   e << YAML::Key << "waypoints" << YAML::Value << YAML::BeginSeq;
   for (const auto& w : m.waypoints) {

@@ -8,6 +8,8 @@
 // PX4 and ArduPilot reject stale set-points the same way (0.5 s).
 #pragma once
 
+#include <limits>
+
 #include <cstdint>
 #include <initializer_list>
 #include <map>
@@ -32,8 +34,11 @@ const char* to_string(Reject r);
 
 /// How a topic's stamps are judged [s].
 struct StampPolicy {
-  double future_tolerance_s = 0.5;  ///< > 0
-  double max_age_s = 1e9;           ///< older than this on arrival: stale
+  double future_tolerance_s = 0.5;                             ///< > 0
+  double max_age_s = std::numeric_limits<double>::infinity();  ///< older on arrival: stale
+
+  /// A durable input (a transient-local mission): any age, but never from the future.
+  StampPolicy future_only() const { return {future_tolerance_s}; }
 };
 
 /// The verdict on a stamp [ns, the service's clock] at `now` [ns].

@@ -149,7 +149,7 @@ class GuidanceNode {
       }
       const std::string id = m.mission_id().to_string();
       // A mission is durable (transient local: no age limit) but never from the future.
-      const auto stamp = tp::safety::judge_stamp(now, m.hdr().stamp_ns(), policy(kNoAgeLimit_s));
+      const auto stamp = tp::safety::judge_stamp(now, m.hdr().stamp_ns(), policy(0).future_only());
       if (stamp != tp::safety::Reject::None) {
         reason_ = "mission '" + id + "' rejected: stamped " +
                   std::to_string(tp::time::to_seconds(m.hdr().stamp_ns() - now)) +
@@ -278,7 +278,6 @@ class GuidanceNode {
   std::optional<tp::msg::NavState> nav_;
   tp::time::Nanos last_echo_ = 0;          // newest PathStatus stamp a station echoed back
   tp::bus::SampleAge nav_age_, link_age_;  // timeouts that hold at any sim speed
-  static constexpr double kNoAgeLimit_s = 1e9;
   tp::guidance::DriveWatch drive_watch_;
   tp::safety::InputMonitor monitor_;
   tp::safety::InputGate gate_;

@@ -257,14 +257,18 @@ int Station::run_mission(const tp::guidance::Mission& m, const std::string& out_
   auto summary = tp::eval::evaluate(m, samples, outcome);
   // Reaching the end of the path is not success when the vehicle was far off it, or did not
   // know where it was: say so, with the figures.
-  if (summary.outcome == "completed" && (summary.max_cross_track_m > s.p.degraded_cross_track_m ||
-                                         summary.max_nav_error_m > s.p.degraded_nav_error_m)) {
+  // The mission's own tolerance where it gives one, else the station's.
+  const double xt_limit = m.tolerance.cross_track_m.value_or(s.p.degraded_cross_track_m);
+  const double nav_limit = m.tolerance.nav_error_m.value_or(s.p.degraded_nav_error_m);
+  if (summary.outcome == "completed" &&
+      (summary.max_cross_track_m > xt_limit || summary.max_nav_error_m > nav_limit)) {
     summary.outcome = "degraded";
     std::cerr << std::fixed << std::setprecision(3)
               << "station: mission DEGRADED: reached the end with max cross-track "
-              << summary.max_cross_track_m << " m (limit " << s.p.degraded_cross_track_m
-              << " m) and max navigation error " << summary.max_nav_error_m << " m (limit "
-              << s.p.degraded_nav_error_m << " m)\n";
+              << summary.max_cross_track_m << " m (limit " << xt_limit << " m"
+              << (m.tolerance.cross_track_m ? ", the mission's" : "")
+              << ") and max navigation error " << summary.max_nav_error_m << " m (limit "
+              << nav_limit << " m" << (m.tolerance.nav_error_m ? ", the mission's" : "") << ")\n";
   }
   std::cout << tp::eval::format_summary(summary) << std::endl;
   if (!out_dir.empty()) {

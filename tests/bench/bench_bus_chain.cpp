@@ -745,19 +745,8 @@ int main(int argc, char** argv) {
            << "- clock: CLOCK_MONOTONIC; hop latency = receiver's time after take - sender's "
               "time just before write (hdr.stamp_ns); ratios are of the same percentile\n";
   std::cout << "\none-way latency [us]\n" << t.text() << "\n" << settings.str();
-  if (!out.empty()) {
-    try {
-      tp::bench::write_file(out,
-                            "### Bus latency: control chain, trackpilot bus vs bare Fast DDS\n\n" +
-                                t.markdown() + "\n" + settings.str());
-    } catch (const std::exception& e) {
-      std::cerr << "bench_bus_chain: " << e.what() << "\n";
-      return 1;
-    }
-  }
-  if (!finite) {
-    std::cerr << "bench_bus_chain: some figures are not finite (no complete samples?)\n";
-    return 1;
-  }
-  return 0;
+  return tp::bench::finish("bench_bus_chain", out,
+                           "### Bus latency: control chain, trackpilot bus vs bare Fast DDS\n\n" +
+                               t.markdown() + "\n" + settings.str(),
+                           finite, " (no complete samples?)");
 }

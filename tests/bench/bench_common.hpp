@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <optional>
 #include <sstream>
@@ -155,6 +156,26 @@ inline void write_file(const std::string& path, const std::string& text) {
   if (!f) throw std::runtime_error("cannot write " + path);
   f << text;
   if (!f) throw std::runtime_error("error writing " + path);
+}
+
+/// The benchmarks' ending: the Markdown fragment (`title`, the table, the settings) written to
+/// `out` when given, then the exit code: 1 when it cannot be written or a figure is not finite
+/// (`why_not_finite` says what to check), else 0. Messages go to stderr, prefixed `program: `.
+inline int finish(const std::string& program, const std::string& out, const std::string& fragment,
+                  bool finite, const std::string& why_not_finite) {
+  if (!out.empty()) {
+    try {
+      write_file(out, fragment);
+    } catch (const std::exception& e) {
+      std::cerr << program << ": " << e.what() << "\n";
+      return 1;
+    }
+  }
+  if (!finite) {
+    std::cerr << program << ": some figures are not finite" << why_not_finite << "\n";
+    return 1;
+  }
+  return 0;
 }
 
 /// A child process: the system tests' one (tests/system/stack.hpp).

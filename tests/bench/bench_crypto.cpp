@@ -128,18 +128,8 @@ int main(int argc, char** argv) {
          "encrypted and tagged (ENCRYPT); the plugin's default key is AES-128\n"
       << "- not included: the plugin's CDR framing, key lookup and copies, the same for both\n";
   std::cout << "AES-GCM-GMAC per sample [us]\n" << t.text() << "\n" << settings.str();
-  if (!out.empty()) {
-    try {
-      tp::bench::write_file(out, "### DDS Security crypto cost: sign (GMAC) vs encrypt (GCM)\n\n" +
-                                     t.markdown() + "\n" + settings.str());
-    } catch (const std::exception& e) {
-      std::cerr << "bench_crypto: " << e.what() << "\n";
-      return 1;
-    }
-  }
-  if (!finite) {
-    std::cerr << "bench_crypto: some figures are not finite\n";
-    return 1;
-  }
-  return 0;
+  return tp::bench::finish("bench_crypto", out,
+                           "### DDS Security crypto cost: sign (GMAC) vs encrypt (GCM)\n\n" +
+                               t.markdown() + "\n" + settings.str(),
+                           finite, "");
 }

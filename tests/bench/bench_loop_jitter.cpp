@@ -213,18 +213,8 @@ int main(int argc, char** argv) {
        "restarts its schedule\n"
     << "- load: a child process spinning in a loop, pinned as stated\n";
   std::cout << "loop period jitter\n" << t.text() << "\n" << s.str();
-  if (!out.empty()) {
-    try {
-      tp::bench::write_file(
-          out, "### Control-loop period jitter (system clock)\n\n" + t.markdown() + "\n" + s.str());
-    } catch (const std::exception& e) {
-      std::cerr << "bench_loop_jitter: " << e.what() << "\n";
-      return 1;
-    }
-  }
-  if (!finite) {
-    std::cerr << "bench_loop_jitter: some figures are not finite (window too short?)\n";
-    return 1;
-  }
-  return 0;
+  return tp::bench::finish(
+      "bench_loop_jitter", out,
+      "### Control-loop period jitter (system clock)\n\n" + t.markdown() + "\n" + s.str(), finite,
+      " (window too short?)");
 }

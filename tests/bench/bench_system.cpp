@@ -54,7 +54,7 @@ void on_signal(int) {
 struct ProcSample {
   std::string name;
   long rss_kb = -1, hwm_kb = -1;
-  long ticks = -1;  // utime + stime
+  double cpu_s = -1;  // utime + stime [s]
 };
 
 std::string read_all(const std::string& path) {
@@ -86,19 +86,11 @@ std::vector<pid_t> children_of(pid_t parent) {
 }
 
 std::optional<ProcSample> sample(pid_t pid) {
-  const std::string stat = read_all("/proc/" + std::to_string(pid) + "/stat");
-  const auto close = stat.rfind(')');
-  if (close == std::string::npos) return std::nullopt;
   ProcSample p;
+  p.cpu_s = tp::bench::cpu_s(pid);
+  if (p.cpu_s < 0) return std::nullopt;
   p.name = read_all("/proc/" + std::to_string(pid) + "/comm");
   while (!p.name.empty() && p.name.back() == '\n') p.name.pop_back();
-  // Fields after the comm: 3 state, 4 ppid, ... 14 utime, 15 stime.
-  std::istringstream rest(stat.substr(close + 2));
-  std::vector<std::string> f;
-  std::string x;
-  while (rest >> x) f.push_back(x);
-  if (f.size() < 13) return std::nullopt;
-  p.ticks = std::stol(f[11]) + std::stol(f[12]);
   std::istringstream st(read_all("/proc/" + std::to_string(pid) + "/status"));
   std::string line;
   while (std::getline(st, line)) {
@@ -116,7 +108,6 @@ struct ProcUsage {
 /// Usage of `pids` between two snapshots `dt_s` apart (CPU in % of one core).
 std::vector<ProcUsage> usage(const std::map<pid_t, ProcSample>& a,
                              const std::map<pid_t, ProcSample>& b, double dt_s) {
-  const double tck = static_cast<double>(sysconf(_SC_CLK_TCK));
   std::vector<ProcUsage> out;
   for (const auto& [pid, s1] : b) {
     auto it = a.find(pid);
@@ -125,7 +116,7 @@ std::vector<ProcUsage> usage(const std::map<pid_t, ProcSample>& a,
     u.name = s1.name;
     u.rss_mib = s1.rss_kb / 1024.0;
     u.hwm_mib = s1.hwm_kb / 1024.0;
-    u.cpu_pct = static_cast<double>(s1.ticks - it->second.ticks) / tck / dt_s * 100.0;
+    u.cpu_pct = (s1.cpu_s - it->second.cpu_s) / dt_s * 100.0;
     out.push_back(u);
   }
   std::sort(out.begin(), out.end(),

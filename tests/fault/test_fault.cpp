@@ -517,12 +517,21 @@ TEST_F(Fault, MissionPastGuidancesRegionIsRefusedOnTheVehicle) {
 
 // --- a run far off its path is not "completed" -------------------------------------------------
 
-// The station judges the run against its limits: with station.degraded_cross_track_m at 2 mm a
-// normal lane change (about 10 mm max) reaches the end but is reported degraded with the figure
-// and exit code 5, never a plain "completed".
+// The station judges the run against the mission's tolerance: a lane change (about 10 mm max
+// cross-track) whose mission accepts 2 mm reaches the end but is reported degraded with the
+// figure and exit code 5, never a plain "completed", however loose the station's own limit.
 TEST_F(Fault, RunBeyondTheToleranceIsReportedDegraded) {
   make();
-  fly({"--set", "station.degraded_cross_track_m=0.002"});
+  const std::string strict = rig_->dir() + "/strict.yaml";
+  {
+    std::ofstream f(strict);
+    f << "tolerance: {cross_track_m: 0.002}\n" << Rig::slurp(rig_->mission_file());
+  }
+  rig_->start();
+  ASSERT_TRUE(rig_->wait_ready(60s)) << "the vehicle did not come up\n" << rig_->logs();
+  run_ = rig_->station(
+      {"run", strict, "--out", rig_->dir() + "/run", "--set", "station.degraded_cross_track_m=1.0"},
+      "station.log");
   const auto rc = run_->wait(120s);
   ASSERT_TRUE(rc.has_value()) << rig_->logs();
   EXPECT_EQ(*rc, 5) << rig_->logs();
@@ -533,6 +542,7 @@ TEST_F(Fault, RunBeyondTheToleranceIsReportedDegraded) {
   const std::string log = Rig::slurp(rig_->dir() + "/station.log");
   EXPECT_NE(log.find("mission DEGRADED: reached the end with max cross-track"), std::string::npos)
       << log;
+  EXPECT_NE(log.find("(limit 0.002 m, the mission's)"), std::string::npos) << log;
   figure("max_cross_track_m", j["max_cross_track_m"].get<double>());
 }
 

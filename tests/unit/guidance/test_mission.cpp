@@ -50,6 +50,7 @@ vehicle_length_m: 0.9
 accept_radius_m: 0.1
 link_loss: {policy: continue, timeout_s: 7.5}
 start: {x_m: 0.5, y_m: 1.0, yaw_rad: 0.25}
+tolerance: {cross_track_m: 0.05, nav_error_m: 0.08}
 waypoints:
   - [0.5, 1.0, 0.1]
   - [2.0, 1.0, 0.1]
@@ -155,6 +156,8 @@ TEST(MissionYaml, ParsesEveryKey) {
   EXPECT_DOUBLE_EQ(m.link_loss_timeout_s, 7.5);
   ASSERT_TRUE(m.start.has_value());
   EXPECT_DOUBLE_EQ(m.start->yaw_rad, 0.25);
+  EXPECT_EQ(m.tolerance.cross_track_m.value_or(-1), 0.05);
+  EXPECT_EQ(m.tolerance.nav_error_m.value_or(-1), 0.08);
   ASSERT_EQ(m.waypoints.size(), 3u);
   EXPECT_DOUBLE_EQ(m.waypoints[2].x_m, 4.0);
   EXPECT_DOUBLE_EQ(m.waypoints[2].y_m, 2.0);
@@ -169,12 +172,13 @@ TEST(MissionYaml, DefaultsForOptionalKeys) {
   EXPECT_EQ(m.link_loss, tg::LinkLossPolicy::Stop);
   EXPECT_DOUBLE_EQ(m.link_loss_timeout_s, 5.0);
   EXPECT_FALSE(m.start.has_value());
+  EXPECT_FALSE(m.tolerance.cross_track_m || m.tolerance.nav_error_m) << "the station's limits";
 }
 
 TEST(MissionYaml, RejectsUnknownKeysAnywhere) {
   std::string y = kGoodYaml;
   EXPECT_TRUE(
-      has(parse_reason(y + "speed: 3\n"), "test.yaml:14: unknown key 'speed' in the mission"));
+      has(parse_reason(y + "speed: 3\n"), "test.yaml:15: unknown key 'speed' in the mission"));
   std::string ll = y;
   ll.replace(ll.find("timeout_s: 7.5"), 14, "timeout: 7.5");
   EXPECT_TRUE(has(parse_reason(ll), "unknown key 'timeout' in link_loss"));
@@ -198,6 +202,11 @@ TEST(MissionYaml, RejectsMalformedEntries) {
                   "link_loss.policy 'drift' is not stop or continue"));
   EXPECT_TRUE(has(parse_reason(base + "los_k: 2\nwaypoints: [[0, 0, 1], [1, 0, 1]]\n"),
                   "key 'los_k' repeated"));
+  EXPECT_TRUE(
+      has(parse_reason(base + "tolerance: {cross_track_m: 0}\nwaypoints: [[0,0,1],[1,0,1]]\n"),
+          "tolerance.cross_track_m must be in (0, 100] m"));
+  EXPECT_TRUE(has(parse_reason(base + "tolerance: {heading: 1}\nwaypoints: [[0,0,1],[1,0,1]]\n"),
+                  "unknown key 'heading' in tolerance"));
   EXPECT_TRUE(has(parse_reason("id: [unclosed\n"), "test.yaml: not valid YAML"));
   EXPECT_TRUE(has(parse_reason("- 1\n- 2\n"), "must be a YAML mapping"));
 }
@@ -218,6 +227,8 @@ TEST(MissionYaml, RoundTripsThroughToYaml) {
   EXPECT_EQ(back.link_loss_timeout_s, m.link_loss_timeout_s);
   ASSERT_TRUE(back.start.has_value());
   EXPECT_EQ(back.start->yaw_rad, m.start->yaw_rad);
+  EXPECT_EQ(back.tolerance.cross_track_m, m.tolerance.cross_track_m);
+  EXPECT_EQ(back.tolerance.nav_error_m, m.tolerance.nav_error_m);
   ASSERT_EQ(back.waypoints.size(), m.waypoints.size());
   for (std::size_t i = 0; i < m.waypoints.size(); ++i) {
     EXPECT_EQ(back.waypoints[i].x_m, m.waypoints[i].x_m);

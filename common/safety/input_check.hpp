@@ -8,10 +8,9 @@
 // PX4 and ArduPilot reject stale set-points the same way (0.5 s).
 #pragma once
 
-#include <limits>
-
 #include <cstdint>
 #include <initializer_list>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>

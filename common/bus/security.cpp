@@ -169,12 +169,16 @@ std::string strip_source(std::string m) {
 }
 
 /// Replaces Fast DDS's stdout consumer: errors are printed as before; the security plugins'
-/// warnings and errors become reasons and events (SecurityEvents).
+/// warnings and errors become reasons and events (SecurityEvents). With TP_DDS_LOG=warning in
+/// the environment every Fast DDS warning is printed too (to diagnose a pair that matched but
+/// passes nothing: "No key material yet", "Cannot decode writer RTPS submessage").
 class SecurityLogConsumer : public flog::LogConsumer {
  public:
   void Consume(const flog::Log::Entry& e) override {
     const std::string& cat = e.context.category ? std::string(e.context.category) : std::string();
     const std::string msg = strip_source(e.message);
+    if (verbose_ && e.kind == flog::Log::Kind::Warning)
+      std::cerr << "[Fast DDS warning " << cat << "] " << msg << "\n";
     const bool security = cat.rfind("SECURITY", 0) == 0;
     if (security) {
       // Normal during every key exchange (samples before the keys arrive).
@@ -185,6 +189,12 @@ class SecurityLogConsumer : public flog::LogConsumer {
     }
     if (e.kind == flog::Log::Kind::Error) std::cerr << "[Fast DDS " << cat << "] " << msg << "\n";
   }
+
+ private:
+  const bool verbose_ = [] {
+    const char* v = std::getenv("TP_DDS_LOG");
+    return v && std::string(v) == "warning";
+  }();
 };
 
 std::string property_of(const eprosima::fastrtps::rtps::Token& token, const std::string& name) {

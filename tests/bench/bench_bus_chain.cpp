@@ -20,6 +20,8 @@
 // sample through all hops) is printed too.
 //
 //   bench_bus_chain [--samples N] [--gap-us U] [--secure] [--out FILE.md]
+//   bench_bus_chain --secure-only   (connect the secured chain only, print the time; exit 1 when
+//                                    it does not connect in 120 s, logs kept)
 #include <fastrtps/config.h>
 #include <CLI/CLI.hpp>
 
@@ -261,6 +263,10 @@ tp::bus::BusOptions tp_options(int domain, const std::string& profile, const std
   bo.domain_id = domain;
   bo.profile_file = profile;
   bo.name = name;
+  // Another participant profile of the file for every tp endpoint, relays included (their
+  // environment is this one's): e.g. trackpilot_udp, UDP on loopback without shared memory.
+  if (const char* p = std::getenv("TP_BENCH_PARTICIPANT_PROFILE"); p && *p)
+    bo.participant_profile = p;
   if (!keystore.empty()) {
     bo.security.keystore = keystore;
     bo.security.identity = identity;
@@ -502,6 +508,10 @@ int main(int argc, char** argv) {
                  "deploy/security/deployment.yaml)")
       ->check(CLI::Range(1, 232));
   app.add_flag("--secure", secure, "add the trackpilot chain under DDS Security");
+  bool secure_only = false;
+  app.add_flag("--secure-only", secure_only,
+               "only the secured chain (to repeat its connection; TP_DDS_LOG=warning prints "
+               "Fast DDS's warnings into the relays' logs)");
   app.add_option("--profile", profile, "trackpilot DDS profile")->check(CLI::ExistingFile);
   app.add_option("--out", out, "write a Markdown fragment with the table and settings");
   // Internal: the relay roles this program starts itself in.
@@ -535,7 +545,9 @@ int main(int argc, char** argv) {
   const std::string dir =
       std::filesystem::temp_directory_path().string() + "/tp-bench-bus-" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
+  if (secure_only) secure = true;
   std::vector<std::string> variants{"tp", "tp_listener", "bare"};
+  if (secure_only) variants.clear();
   if (secure) variants.push_back("tp_secure");
   const int nv = static_cast<int>(variants.size());
   const std::string load_before = tp::bench::loadavg();
@@ -601,6 +613,15 @@ int main(int argc, char** argv) {
       return sum;
     };
     for (const auto& v : variants) res[v].cpu_connect_s = relay_cpu(v);
+    if (secure_only) {
+      std::cout << "tp_secure connected in " << tp::bench::fmt("%.2f", res["tp_secure"].connect_s)
+                << " s (relay CPU " << tp::bench::fmt("%.2f", res["tp_secure"].cpu_connect_s)
+                << " s)\n";
+      for (auto& r : relays) r->stop();
+      ep.clear();
+      std::filesystem::remove_all(dir);
+      return 0;
+    }
     std::cout << "chains connected; " << warmup << " warm-up + " << samples
               << " samples per variant, interleaved\n";
     // Warm-up ids -1e6 - i, measured ids 0 .. samples-1; each sample completes (or times out)

@@ -107,7 +107,8 @@ double age_s(time::Nanos now, time::Nanos then);
 /// or more (the "nav lost" / "link lost" pauses measured at --rtf 20-50). So for the first
 /// kMinWall_s of wall time after the sample was taken its age is at most its age when taken plus
 /// the wall time since; after that, the bus age. In real time (bus = wall) that is the bus age
-/// exactly; at N x real time the timeout fires after min(T, kMinWall_s) wall seconds.
+/// exactly; at N x real time a bus-second timeout T compared with age_s() fires after
+/// min(T, kMinWall_s) wall seconds, and fresh() (T x N bus seconds) after about T wall seconds.
 class SampleAge {
  public:
   static constexpr double kMinWall_s = 1.0;

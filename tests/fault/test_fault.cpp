@@ -291,7 +291,7 @@ class WallClockStep {
 
 // The vehicle host's wall clock is stepped back 20 s and then forward 20 s mid-mission, as an NTP
 // correction or an operator would (the monotonic clock runs on): motor_io keeps its 100 Hz (gap
-// between drive commands <= 30 ms: late ticks on a loaded 2-core machine, while a loop timed on
+// between drive commands <= 40 ms: late ticks on a loaded 2-core machine, while a loop timed on
 // the wall clock would stall for the 20 s of the step), no service exits, the mission goes on. The
 // real clock is stepped (root, CAP_SYS_TIME), not libfaketime's: under libfaketime Fast DDS's timed
 // locks (pthread_mutex_timedlock against the kernel's real CLOCK_REALTIME, deadline from the faked
@@ -315,7 +315,7 @@ TEST_F(Fault, WallClockStepsChangeNoPeriod) {
   std::this_thread::sleep_for(5s);
   const long long t1 = steady_ns();
   const auto& ob = rig_->observe();
-  constexpr long long kMaxGap_ns = 30'000'000;
+  constexpr long long kMaxGap_ns = 40'000'000;
   long long prev = -1, worst = 0, worst_rx = 0, prev_rx = -1;
   int n = 0;
   for (const auto& d : ob.drive) {

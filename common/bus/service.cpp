@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <limits>
+
+#include <pthread.h>
+#include <sched.h>
 
 #include "bus/bus_clock.hpp"
 #include "bus/topics.hpp"
@@ -223,6 +227,16 @@ void run_periodic(time::Clock& clock, time::Nanos period, const std::atomic<bool
     if (now - next > period) next = now + period;
   }
   watchdog.stopping();
+}
+
+std::string set_loop_priority(int priority) {
+  if (priority <= 0) return "";
+  sched_param sp{};
+  sp.sched_priority = priority;
+  const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+  if (err == 0) return "";
+  return "loop not real-time (SCHED_FIFO " + std::to_string(priority) +
+         " refused: " + std::strerror(err) + "; needs CAP_SYS_NICE or LimitRTPRIO)";
 }
 
 const std::string& config_dir() {

@@ -88,6 +88,12 @@ class HealthReporter {
 void run_periodic(time::Clock& clock, time::Nanos period, const std::atomic<bool>& stop,
                   const std::function<void(time::Nanos)>& step);
 
+/// Runs the calling thread SCHED_FIFO at `priority` (1-99; 0 leaves it as it is) so that a busy
+/// machine does not delay a loop's ticks. Returns an empty string when done, else why not (e.g.
+/// no CAP_SYS_NICE and no RLIMIT_RTPRIO: systemd's LimitRTPRIO=). Only this thread changes: the
+/// threads Fast DDS started before keep their policy.
+std::string set_loop_priority(int priority);
+
 /// The folder of the last --config file (or "." without one): relative paths in parameter files
 /// are taken against it.
 const std::string& config_dir();

@@ -107,6 +107,9 @@ void MotorIoConfig::declare(tp::params::Registry& r) {
   rules.declare(r, "motor_io.");
   region.declare(r, "region.");
   r.add("motor_io.rate_hz", &rate_hz, "Hz", 10, 1000, "drive loop rate")
+      .add("motor_io.loop_priority", &loop_priority, "", 0, 99,
+           "SCHED_FIFO priority of the drive loop thread, so other processes cannot delay its "
+           "ticks (0: normal scheduling; not granted: a standing Health WARN)")
       .add("motor_io.region_lookahead_s", &region_lookahead_s, "s", 0, 10,
            "the geofence stop is judged on the fused pose this far ahead at the present speed "
            "(the tracks stop before the vehicle reaches region + margin)")

@@ -87,6 +87,7 @@ struct MotorIoConfig {
   double region_margin_m = 0.3;          ///< the pose beyond region + this stops the tracks [m]
   double region_lookahead_s = 0.5;       ///< ... judged on the pose this far ahead [s]
   double rate_hz = 100.0;
+  int loop_priority = 0;  ///< SCHED_FIFO priority of the drive loop thread (0: normal)
   std::string driver = "sim";
 
   /// The fence motor_io enforces (the region grown by region_margin_m).

@@ -17,3 +17,6 @@ fusion:
   rate_hz: 50
 motor_io:
   rate_hz: 100
+  # The drive loop thread runs SCHED_FIFO 30: other processes cannot delay its ticks (needs
+  # root, CAP_SYS_NICE or systemd's LimitRTPRIO; without it motor_io's Health says WARN).
+  loop_priority: 30

@@ -62,6 +62,8 @@ class MotorIoNode {
 
   void run() {
     const auto period = tp::time::from_seconds(1.0 / p_.rate_hz);
+    not_realtime_ = tp::bus::set_loop_priority(p_.loop_priority);
+    if (!not_realtime_.empty()) std::cerr << ctx_.service << ": " << not_realtime_ << "\n";
     tp::bus::run_periodic(ctx_.clock, period, ctx_.stop, [&](tp::time::Nanos now) { step(now); });
     driver_.command(0, 0, false);
   }
@@ -169,6 +171,8 @@ class MotorIoNode {
       reported_hw_rejects_ = driver_.rejected() + gyro_.rejected();
       health_.set(tp::msg::HEALTH_WARN, "rejected " + std::to_string(reported_hw_rejects_) +
                                             " drive feedback / gyro samples (non-finite)");
+    } else if (!not_realtime_.empty()) {
+      health_.set(tp::msg::HEALTH_WARN, not_realtime_);
     } else {
       health_.set(tp::msg::HEALTH_OK, "");
     }
@@ -194,6 +198,7 @@ class MotorIoNode {
   static constexpr double kSimStaleLatchWall_s = 1.0;
   long refused_ = 0;
   std::uint64_t reported_hw_rejects_ = 0;
+  std::string not_realtime_;  ///< why the loop did not get its SCHED_FIFO priority
   tp::time::Nanos last_feedback_ = -1, last_ = -1;
 };
 

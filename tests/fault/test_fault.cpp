@@ -291,11 +291,11 @@ class WallClockStep {
 
 // The vehicle host's wall clock is stepped back 20 s and then forward 20 s mid-mission, as an NTP
 // correction or an operator would (the monotonic clock runs on): motor_io keeps its 100 Hz (gap
-// between drive commands <= 40 ms: late ticks on a loaded 2-core machine, while a loop timed on
-// the wall clock would stall for the 20 s of the step), no service exits, the mission goes on. The
-// real clock is stepped (root, CAP_SYS_TIME), not libfaketime's: under libfaketime Fast DDS's timed
-// locks (pthread_mutex_timedlock against the kernel's real CLOCK_REALTIME, deadline from the faked
-// one) fail at once after a step back and drop samples, which a real step does not do.
+// between drive commands <= 20 ms, its loop thread at SCHED_FIFO as configured, while a loop timed
+// on the wall clock would stall for the 20 s of the step), no service exits, the mission goes on.
+// The real clock is stepped (root, CAP_SYS_TIME), not libfaketime's: under libfaketime Fast DDS's
+// timed locks (pthread_mutex_timedlock against the kernel's real CLOCK_REALTIME, deadline from the
+// faked one) fail at once after a step back and drop samples, which a real step does not do.
 TEST_F(Fault, WallClockStepsChangeNoPeriod) {
   {
     WallClockStep probe;
@@ -315,7 +315,7 @@ TEST_F(Fault, WallClockStepsChangeNoPeriod) {
   std::this_thread::sleep_for(5s);
   const long long t1 = steady_ns();
   const auto& ob = rig_->observe();
-  constexpr long long kMaxGap_ns = 40'000'000;
+  constexpr long long kMaxGap_ns = 20'000'000;
   long long prev = -1, worst = 0, worst_rx = 0, prev_rx = -1;
   int n = 0;
   for (const auto& d : ob.drive) {
@@ -341,8 +341,10 @@ TEST_F(Fault, WallClockStepsChangeNoPeriod) {
 
 // --- poisoned inputs ----------------------------------------------------------------------------
 
-/// GET /api/state on 127.0.0.1:port; returns the milliseconds it took, or -1.
-double api_state_ms(int port, std::string* body = nullptr) {
+/// GET /api/state on 127.0.0.1:port; returns the milliseconds it took, or -1. `server_ms`: the
+/// part the server spent answering (its Server-Timing "state;dur="), the rest being the round
+/// trip and waiting for a core.
+double api_state_ms(int port, std::string* body = nullptr, double* server_ms = nullptr) {
   const auto t0 = std::chrono::steady_clock::now();
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
   if (fd < 0) return -1;
@@ -368,6 +370,12 @@ double api_state_ms(int port, std::string* body = nullptr) {
   while ((n = recv(fd, buf, sizeof buf, 0)) > 0) resp.append(buf, static_cast<size_t>(n));
   close(fd);
   if (resp.rfind("HTTP/1.1 200", 0) != 0) return -1;
+  if (server_ms) {
+    std::smatch m;
+    const std::string head = resp.substr(0, resp.find("\r\n\r\n"));
+    *server_ms =
+        std::regex_search(head, m, std::regex("state;dur=([0-9.]+)")) ? std::stod(m[1]) : -1;
+  }
   if (body) *body = resp.substr(std::min(resp.size(), resp.find("\r\n\r\n") + 4));
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -395,14 +403,17 @@ TEST_F(Fault, PoisonedSamplesOnEveryTopicAreRejected) {
   const long long t0 = steady_ns();
   std::atomic<bool> done{false};
   std::vector<double> lat;
+  double worst_server = 0;
   int failures = 0;
   std::thread poll([&] {
     while (!done.load()) {
-      const double ms = api_state_ms(port);
+      double server = 0;
+      const double ms = api_state_ms(port, nullptr, &server);
       if (ms < 0) {
         ++failures;
       } else {
         lat.push_back(ms);
+        worst_server = std::max(worst_server, server);
       }
       std::this_thread::sleep_for(50ms);
     }
@@ -434,6 +445,7 @@ TEST_F(Fault, PoisonedSamplesOnEveryTopicAreRejected) {
   double worst = 0;
   for (double x : lat) worst = std::max(worst, x);
   figure("api_state_max_ms", worst);
+  figure("api_state_server_max_ms", worst_server);
   figure("api_state_requests", lat.size());
   EXPECT_EQ(failures, 0) << "/api/state failed " << failures << " times";
   EXPECT_GT(lat.size(), 20u);

@@ -12,6 +12,9 @@ fusion:
   rate_hz: 50
 motor_io:
   rate_hz: 100
+  # The drive loop thread runs SCHED_FIFO 30: other processes cannot delay its ticks (needs
+  # root, CAP_SYS_NICE or systemd's LimitRTPRIO; without it motor_io's Health says WARN).
+  loop_priority: 30
 # Bench only (tp-plant standing in for the drivers, encoders, gyro and fixes).
 plant:
   rate_hz: 1000

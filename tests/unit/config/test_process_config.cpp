@@ -219,6 +219,7 @@ TEST_F(ConfigTest, DeployFilesLoadIntoGuidanceFusionAndMotorIoConfigs) {
     tp::params::load_config_files(r, deploy_files(), tp::config::known_sections());
     EXPECT_NO_THROW(m.validate());
     EXPECT_EQ(m.rate_hz, 100.0);
+    EXPECT_EQ(m.loop_priority, 30);
     EXPECT_EQ(m.driver, "sim");
   }
 }

@@ -151,15 +151,20 @@ double max_track_speed(tp::bus::Bus& bus, tp::bus::Reader<tp::msg::PlantTruth>& 
 
 // The lane change, secured end to end: same bound as the unsecured system test
 // (tests/system/test_system_stack.cpp, 0.03 m). DISABLED_ (run it with
-// --gtest_also_run_disabled_tests): with Fast DDS 2.9.1 it passed 4 of 13 runs here (rtf 5 and 2,
-// RTPS protection SIGN and NONE); in the others
-// one pair of endpoints stayed silent for 20-60 s after matching (a service's Health, the drive
+// --gtest_also_run_disabled_tests). With Fast DDS 2.9.1 and all processes started at once it
+// passed 4 of 13 runs here (rtf 5 and 2, RTPS protection SIGN and NONE), later 2 of 6 (rtf 2,
+// SIGN): in the others a pair of participants stayed silent (a service's Health, the drive
 // feedback or a mission command never arrived), so the vehicle was not ready or the station gave
-// up. When it flies, it flies within the bound (0.010-0.012 m max).
+// up, or once it flew with its heading oscillating (0.16 m). Started 1.5 s apart it passed 8 of
+// 9; the failure was the station, which joins a running bus and meets every participant at once.
+// Our reading, not proven here: 2.9.1's SecurityManager matches a remote participant's builtin
+// secure endpoints through shared temporary proxy data, so two participants authenticated at
+// once can be crossed (fixed upstream in 2.9.2, "Replaced SecurityManager temporary ProxyDatas
+// with ProxyPools", and later, "Fix data race in PDPListener and SecurityManager").
 TEST(SecurityStack, DISABLED_LaneChangeFlownSecuredCompletesWithinTheUnsecuredBound) {
   auto& keys = Keys::get();
   const std::string m = mission_file("lane_change_0p1");
-  Stack s("secured_lane_change", m, 2.0, {}, false, keys.ks);
+  Stack s("secured_lane_change", m, 2.0, {}, false, keys.ks, 1500ms);
   tp::bus::Bus observer(bus_options(s.domain(), "observer", keys.ks, "observer/laptop"));
   auto health = observer.reader<tp::msg::Health>(topic::kHealth, qos::kDiagnostics);
   auto nav = observer.reader<tp::msg::NavState>(topic::kNavState, qos::kState);

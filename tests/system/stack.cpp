@@ -98,7 +98,7 @@ void Process::kill_now() {
 
 Stack::Stack(const std::string& test_name, const std::string& start_mission, double rtf,
              const std::vector<std::string>& extra_sets, bool with_vision,
-             const std::string& keystore)
+             const std::string& keystore, std::chrono::milliseconds start_gap)
     : with_vision_(with_vision), keystore_(keystore) {
   // A unique domain per test and process: other DDS traffic may share the machine.
   domain_ = 20 + (getpid() * 7 + g_counter++ * 13) % 200;
@@ -117,6 +117,7 @@ Stack::Stack(const std::string& test_name, const std::string& start_mission, dou
       argv.push_back(s);
     }
     procs_[name] = std::make_unique<Process>(name, argv, dir_ + "/" + name + ".log");
+    std::this_thread::sleep_for(start_gap);
   };
   // --set values apply to every process that declares them; others would reject them, so
   // extra_sets must name parameters every process declares, or be empty.

@@ -60,9 +60,12 @@ class Stack {
   /// simulated camera and tp-vision, with deploy/config/sim_vision.yaml (vision in the loop).
   /// `keystore`: a DDS Security keystore (tp-keys init with deploy/security/deployment.yaml):
   /// each process then runs as its enclave, vehicle/NAME (the station surface/station).
+  /// `start_gap`: wait this long after starting each process, so that secured participants
+  /// authenticate one newcomer at a time (see test_security_stack's lane change).
   Stack(const std::string& test_name, const std::string& start_mission, double rtf,
         const std::vector<std::string>& extra_sets = {}, bool with_vision = false,
-        const std::string& keystore = "");
+        const std::string& keystore = "",
+        std::chrono::milliseconds start_gap = std::chrono::milliseconds(0));
   int domain() const { return domain_; }
   const std::string& dir() const { return dir_; }
   /// Common options every process gets (domain, profile, configs, vehicle id).

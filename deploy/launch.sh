@@ -5,6 +5,11 @@
 #
 #   deploy/launch.sh <set> [--domain N] [--config FILE] [--profile FILE] [--vehicle-id ID]
 #                          [--logs DIR] [--rtf FACTOR] [--start-from MISSION]
+#                          [--start-gap SECONDS]
+#
+# --start-gap: wait that long after starting each service (default 0, or TP_START_GAP_S). With
+# DDS Security, Fast DDS 2.9.1 now and then leaves a pair of participants silent when several
+# authenticate at once; 1.5 s apart they meet one newcomer at a time (deploy/hosts/run.sh).
 #
 # Set files: one service a line, "name: command args..." with ${BIN}, ${DEPLOY}, ${DOMAIN},
 # ${CONFIG}, ${PROFILE}, ${VEHICLE}, ${RTF} substituted; '#' starts a comment.
@@ -16,7 +21,7 @@ set_name="${1:-}"
 [ -n "$set_name" ] || { echo "usage: launch.sh <set> [options]; sets: $(ls "$DEPLOY/sets" | sed 's/\.set$//' | tr '\n' ' ')" >&2; exit 2; }
 shift
 DOMAIN="${TP_DOMAIN:-0}"; CONFIG="$DEPLOY/config/sim.yaml"; PROFILE="$DEPLOY/dds/trackpilot.xml"
-VEHICLE="tp1"; LOGS=""; RTF="10"
+VEHICLE="tp1"; LOGS=""; RTF="10"; GAP="${TP_START_GAP_S:-0}"
 while [ $# -gt 0 ]; do
   case "$1" in
     --domain) DOMAIN="$2"; shift 2 ;;
@@ -26,10 +31,12 @@ while [ $# -gt 0 ]; do
     --logs) LOGS="$2"; shift 2 ;;
     --rtf) RTF="$2"; shift 2 ;;
     --start-from) PLANT_ARGS="--start-from $2"; shift 2 ;;
+    --start-gap) GAP="$2"; shift 2 ;;
     *) echo "launch.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
 set_file="$DEPLOY/sets/$set_name.set"
+[[ "$GAP" =~ ^[0-9]+(\.[0-9]+)?$ ]] || { echo "launch.sh: --start-gap wants seconds, not '$GAP'" >&2; exit 2; }
 [ -f "$set_file" ] || { echo "launch.sh: no set '$set_name' ($set_file)" >&2; exit 2; }
 [ -d "$BIN" ] || { echo "launch.sh: no binaries in $BIN: build first (deploy/build.sh)" >&2; exit 2; }
 [ -n "$LOGS" ] || LOGS="$(mktemp -d /tmp/trackpilot-logs.XXXXXX)"
@@ -63,6 +70,7 @@ while IFS= read -r line || [ -n "$line" ]; do
   "${exec_cmd[@]}" >"$LOGS/$name.log" 2>&1 &
   PIDS[$name]=$!
   echo "launch.sh: started $name (pid ${PIDS[$name]}), log $LOGS/$name.log"
+  [ "$GAP" = 0 ] || sleep "$GAP"
 done <"$set_file"
 
 # Wait for the first one to exit; then stop the rest.

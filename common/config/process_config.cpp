@@ -92,6 +92,9 @@ void FusionConfig::declare(tp::params::Registry& r) {
   r.add("fusion.rate_hz", &rate_hz, "Hz", 1, 1000, "state publication rate")
       .add("fusion.fix_warn_s", &fix_warn_s, "s", 0.1, 3600,
            "warn when no fix was accepted for this long")
+      .add("fusion.sensor_warn_s", &sensor_warn_s, "s", 0.05, 60,
+           "warn when no track odometry or no gyro sample was accepted for this long of wall "
+           "time (without the gyro the yaw rate comes from the tracks, which slip)")
       .add("fusion.valid_after_fixes", &valid_after_fixes, "-", 1, 1000,
            "after navigation was invalid (start, fix outage) it is valid again only after this "
            "many consecutive accepted fixes");

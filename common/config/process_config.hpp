@@ -74,6 +74,7 @@ struct FusionConfig {
   tp::estimation::EkfParams ekf;
   double rate_hz = 50.0;
   double fix_warn_s = 5.0;
+  double sensor_warn_s = 0.5;  ///< warn when the track odometry or the gyro is silent this long
   int valid_after_fixes = 10;  ///< NavState.valid again only after this many fixes in a row
 
   void declare(tp::params::Registry& r);

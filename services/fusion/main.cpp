@@ -5,7 +5,10 @@
 // and health.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
+#include <optional>
+#include <string>
 #include <variant>
 
 #include "bus/service.hpp"
@@ -47,6 +50,21 @@ class FusionNode {
     return std::visit([](const auto& m) { return m.hdr().stamp_ns(); }, s);
   }
 
+  /// A sensor stream that went silent (a stopped driver, an unplugged gyro, a pair of DDS
+  /// endpoints that matched but never delivered): the estimate goes on without it, so say so.
+  std::optional<std::string> silent_sensor(tp::time::Nanos now) const {
+    const auto quiet = [&](const tp::bus::SampleAge& a, const char* what,
+                           const char* effect) -> std::optional<std::string> {
+      if (a.fresh(now, p_.sensor_warn_s, ctx_.clock)) return std::nullopt;
+      if (!a.any()) return std::string("no ") + what + " yet" + effect;
+      char s[32];
+      std::snprintf(s, sizeof s, "%.1f", a.age_s(now) / ctx_.clock.real_time_factor());
+      return std::string("no ") + what + " for " + s + " s" + effect;
+    };
+    if (auto t = quiet(odo_age_, "track odometry", "")) return t;
+    return quiet(gyro_age_, "gyro sample", ": yaw rate from the tracks, which slip");
+  }
+
   void step(tp::time::Nanos now) {
     std::vector<Sample> in;
     namespace topic = tp::bus::topic;
@@ -63,6 +81,7 @@ class FusionNode {
         gate_.reject(topic::kTrackOdometry, Reject::NonFinite, now, "non-finite speed");
         continue;
       }
+      odo_age_.taken(now, m.hdr().stamp_ns());
       in.emplace_back(m);
     }
     for (auto& m : gyro_r_->take()) {
@@ -72,6 +91,7 @@ class FusionNode {
         gate_.reject(topic::kYawRate, Reject::OutOfRange, now, "non-finite or beyond 20 rad/s");
         continue;
       }
+      gyro_age_.taken(now, m.hdr().stamp_ns());
       in.emplace_back(m);
     }
     for (auto& m : fix_r_->take()) {
@@ -134,6 +154,8 @@ class FusionNode {
                   "navigation not yet valid: " + std::to_string(core_.validity().accepted_run()) +
                       " of " + std::to_string(core_.validity().required()) +
                       " consecutive fixes accepted");
+    } else if (const auto silent = silent_sensor(now)) {
+      health_.set(tp::msg::HEALTH_WARN, *silent);
     } else if (e.time_since_fix_s > p_.fix_warn_s) {
       health_.set(tp::msg::HEALTH_WARN, "no pose fix accepted for " +
                                             std::to_string(static_cast<int>(e.time_since_fix_s)) +
@@ -156,6 +178,7 @@ class FusionNode {
   std::unique_ptr<tp::bus::Reader<tp::msg::YawRate>> gyro_r_;
   std::unique_ptr<tp::bus::Reader<tp::msg::PoseFix>> fix_r_;
   std::unique_ptr<tp::bus::Writer<tp::msg::NavState>> nav_w_;
+  tp::bus::SampleAge odo_age_, gyro_age_;          ///< the last accepted encoder and gyro samples
   static constexpr double kMaxSensorAge_s = 10.0;  ///< older on arrival: stale, not replayed
   tp::safety::InputMonitor monitor_;
   tp::safety::InputGate gate_;

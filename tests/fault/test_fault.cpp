@@ -217,6 +217,39 @@ TEST_F(Fault, ForgedRunningStatusAndTrackCommandsMoveNothing) {
   EXPECT_TRUE(rig_->dead().empty()) << rig_->logs();
 }
 
+// --- drive feedback and gyro silent ---------------------------------------------------------------
+
+// motor_io (which carries the encoders and the gyro) is stopped for 3 s: fusion goes on from the
+// fixes, and its Health names the silent streams instead of staying OK; back to OK after SIGCONT.
+TEST_F(Fault, SilentEncodersAndGyroAreNamedInFusionsHealth) {
+  make();
+  rig_->start();
+  ASSERT_TRUE(rig_->wait_ready(60s)) << rig_->logs();
+  const long long t_stop = steady_ns();
+  ::kill(rig_->service("motor_io").pid(), SIGSTOP);
+  std::this_thread::sleep_for(3s);
+  const long long t_cont = steady_ns();
+  ::kill(rig_->service("motor_io").pid(), SIGCONT);
+  long long named_at = -1;
+  for (const auto& h : rig_->observe().health)
+    if (h.service == "fusion" && h.wall > t_stop && h.wall < t_cont + kS / 2 &&
+        h.error.find("no track odometry for") != std::string::npos && named_at < 0)
+      named_at = h.wall;
+  ASSERT_GT(named_at, 0) << "fusion's Health never named the silent encoders\n" << rig_->logs();
+  figure("named_after_stop_s", (named_at - t_stop) / 1e9);
+  EXPECT_LE((named_at - t_stop) / 1e9, 0.5 + 1.0) << rig_->logs();  // sensor_warn_s + a step
+  ASSERT_TRUE(rig_->wait_for(
+      [&](const Observations& o) {
+        for (auto it = o.health.rbegin(); it != o.health.rend(); ++it)
+          if (it->service == "fusion") return it->wall > t_cont && it->state == "ok";
+        return false;
+      },
+      15s))
+      << "fusion not OK again after the streams came back\n"
+      << rig_->logs();
+  EXPECT_TRUE(rig_->dead().empty()) << rig_->logs();
+}
+
 // --- fix stream stopped -----------------------------------------------------------------------
 
 // No fixes: the vehicle holds within fusion's fix timeout (5 s) + 1 s. When fixes come back,

@@ -155,8 +155,8 @@ double max_track_speed(tp::bus::Bus& bus, tp::bus::Reader<tp::msg::PlantTruth>& 
 // passed 4 of 13 runs here (rtf 5 and 2, RTPS protection SIGN and NONE), later 2 of 6 (rtf 2,
 // SIGN): in the others a pair of participants stayed silent (a service's Health, the drive
 // feedback or a mission command never arrived), so the vehicle was not ready or the station gave
-// up, or once it flew with its heading oscillating (0.16 m). Started 1.5 s apart it passed 8 of
-// 9; the failure was the station, which joins a running bus and meets every participant at once.
+// up, or once it flew with its heading oscillating (0.16 m). Started 1.5 s apart it passed 11 of
+// 12; the failure was the station, which joins a running bus and meets every participant at once.
 // Our reading, not proven here: 2.9.1's SecurityManager matches a remote participant's builtin
 // secure endpoints through shared temporary proxy data, so two participants authenticated at
 // once can be crossed (fixed upstream in 2.9.2, "Replaced SecurityManager temporary ProxyDatas

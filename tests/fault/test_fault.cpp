@@ -217,7 +217,7 @@ TEST_F(Fault, ForgedRunningStatusAndTrackCommandsMoveNothing) {
   EXPECT_TRUE(rig_->dead().empty()) << rig_->logs();
 }
 
-// --- drive feedback and gyro silent ---------------------------------------------------------------
+// --- drive feedback and gyro silent ------------------------------------------------------------
 
 // motor_io (which carries the encoders and the gyro) is stopped for 3 s: fusion goes on from the
 // fixes, and its Health names the silent streams instead of staying OK; back to OK after SIGCONT.

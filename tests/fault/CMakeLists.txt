@@ -42,7 +42,7 @@ set(_fault_tests
     Fault/KillOrStop.TracksStopAndStayStoppedUntilTheOperator/guidanceKill
     Fault/KillOrStop.TracksStopAndStayStoppedUntilTheOperator/guidanceStop
     Fault.ForgedRunningStatusAndTrackCommandsMoveNothing
-    Fault.SilentEncodersAndGyroAreNamedInFusionsHealth
+    Fault.SilentEncodersAreNamedInFusionsHealth
     Fault.FixStreamStoppedHoldsUntilTenFixesAndAResume
     Fault.WallClockStepsChangeNoPeriod
     Fault.PoisonedSamplesOnEveryTopicAreRejected

@@ -219,9 +219,10 @@ TEST_F(Fault, ForgedRunningStatusAndTrackCommandsMoveNothing) {
 
 // --- drive feedback and gyro silent ------------------------------------------------------------
 
-// motor_io (which carries the encoders and the gyro) is stopped for 3 s: fusion goes on from the
-// fixes, and its Health names the silent streams instead of staying OK; back to OK after SIGCONT.
-TEST_F(Fault, SilentEncodersAndGyroAreNamedInFusionsHealth) {
+// motor_io (which carries the encoders and the gyro) is stopped for 3 s: fusion's Health names the
+// silent encoders (the first stream it checks; the gyro is named when only it is silent) instead
+// of staying OK, and is OK again after SIGCONT.
+TEST_F(Fault, SilentEncodersAreNamedInFusionsHealth) {
   make();
   rig_->start();
   ASSERT_TRUE(rig_->wait_ready(60s)) << rig_->logs();

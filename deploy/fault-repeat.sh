@@ -6,7 +6,7 @@
 #   deploy/fault-repeat.sh [N] [ctest -R regex]     e.g. deploy/fault-repeat.sh 10 Partition
 #
 # Needs a build (deploy/build.sh) and root (network namespaces, nftables, NFQUEUE). At 1x real
-# time the whole table takes N x about 13 minutes.
+# time the whole table takes N x about 15 minutes (18 scenarios).
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${TP_BUILD_DIR:-$top/build}"

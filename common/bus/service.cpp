@@ -115,19 +115,30 @@ int run_service(int argc, char** argv, const ServiceSpec& spec, tp::params::Regi
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    Bus bus(bus_opt);
-    auto clock = make_clock(bus, clock_kind);
-    ServiceContext ctx{spec.name, bus, *clock, g_stop};
-    std::cerr << spec.name << ": running on domain " << bus_opt.domain_id << " as vehicle '"
-              << bus_opt.vehicle_id << "' (clock: " << clock_kind << "; "
-              << security_line(bus.security()) << ")\n";
-    if (const auto& sec = bus.security(); sec.secured) {
-      const double days = static_cast<double>(sec.not_after_s - std::time(nullptr)) / 86400.0;
-      if (days <= HealthReporter::kExpiryWarningDays)
-        std::cerr << spec.name << ": WARNING: the DDS Security certificate of " << sec.identity
-                  << " expires in " << static_cast<int>(days) << " days (tp-keys renew)\n";
+    for (int rejoins = 0;; ++rejoins) {
+      Bus bus(bus_opt);
+      auto clock = make_clock(bus, clock_kind);
+      ServiceContext ctx{spec.name, bus, *clock, g_stop, rejoins};
+      if (rejoins == 0) {
+        std::cerr << spec.name << ": running on domain " << bus_opt.domain_id << " as vehicle '"
+                  << bus_opt.vehicle_id << "' (clock: " << clock_kind << "; "
+                  << security_line(bus.security()) << ")\n";
+        if (const auto& sec = bus.security(); sec.secured) {
+          const double days = static_cast<double>(sec.not_after_s - std::time(nullptr)) / 86400.0;
+          if (days <= HealthReporter::kExpiryWarningDays)
+            std::cerr << spec.name << ": WARNING: the DDS Security certificate of " << sec.identity
+                      << " expires in " << static_cast<int>(days) << " days (tp-keys renew)\n";
+        }
+      }
+      try {
+        body(ctx);
+        break;
+      } catch (const RejoinBus& e) {
+        if (g_stop.load()) break;
+        std::cerr << spec.name << ": " << e.what() << "; leaving the bus and joining again as a "
+                  << "new participant (rejoin " << rejoins + 1 << ")\n";
+      }
     }
-    body(ctx);
     std::cerr << spec.name << ": stopped\n";
   } catch (const SecurityConfigError& e) {
     std::cerr << spec.name << ": " << e.what() << "\n";

@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,17 @@ struct ServiceContext {
   Bus& bus;
   time::Clock& clock;
   const std::atomic<bool>& stop;  ///< set by SIGINT/SIGTERM
+  int rejoins = 0;  ///< how often the body was started again on a new participant (RejoinBus)
+};
+
+/// Thrown by a service body that cannot reach its peers from this participant: run_service
+/// deletes the participant (and the clock on it), creates a new one with a new GUID and runs the
+/// body again from the start, with ServiceContext::rejoins one higher. The body decides how often
+/// it asks. Fast DDS 2.9.1 can leave one pair of participants unmatched for good while both see
+/// everyone else; a new participant starts that pair's discovery (and, secured, its handshake)
+/// afresh.
+struct RejoinBus : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 struct ServiceSpec {

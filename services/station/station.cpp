@@ -23,6 +23,12 @@ void StationParams::declare(tp::params::Registry& r, const std::string& p) {
            "give up after this x (path length / mean speed) + 60 s of bus time")
       .add(p + "discovery_timeout_s", &discovery_timeout_s, "s", 1, 600,
            "wall time to wait for guidance to appear")
+      .add(p + "rejoin_after_s", &rejoin_after_s, "s", 0, 600,
+           "a wait for the vehicle's endpoints still short after this wall time leaves the bus "
+           "and joins again as a new participant, which starts discovery (and, secured, the "
+           "handshakes) afresh; 0: never")
+      .add(p + "rejoins", &rejoins, "-", 0, 10,
+           "how often one station command or run may join again (station.rejoin_after_s)")
       .add(p + "degraded_cross_track_m", &degraded_cross_track_m, "m", 0.001, 100,
            "run: a completed mission with a larger max cross-track is reported degraded")
       .add(p + "degraded_nav_error_m", &degraded_nav_error_m, "m", 0.001, 100,
@@ -255,14 +261,30 @@ std::uint32_t Station::Impl::send(std::uint8_t command, const std::string& missi
   return id;
 }
 
+bool Station::Impl::rejoin_due(std::chrono::steady_clock::time_point since) const {
+  return p.rejoin_after_s > 0 && ctx.rejoins < p.rejoins &&
+         std::chrono::steady_clock::now() - since >=
+             std::chrono::duration<double>(p.rejoin_after_s);
+}
+
 bool Station::Impl::wait_guidance() {
-  const auto t = std::chrono::milliseconds(static_cast<int>(p.discovery_timeout_s * 1000));
-  if (!mission_w->wait_matched(1, t) || !cmd_w->wait_matched(1, t)) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto until = t0 + std::chrono::duration<double>(p.discovery_timeout_s);
+  while (!ctx.stop.load()) {
+    if (mission_w->matched() >= 1 && cmd_w->matched() >= 1) return true;
+    if (rejoin_due(t0)) {
+      std::ostringstream o;
+      o << "no guidance (Mission and MissionCommand readers) after " << p.rejoin_after_s
+        << " s (station.rejoin_after_s)";
+      throw bus::RejoinBus(o.str());
+    }
+    if (std::chrono::steady_clock::now() >= until) break;
+    std::this_thread::sleep_for(50ms);
+  }
+  if (!ctx.stop.load())
     std::cerr << "station: no guidance on domain " << ctx.bus.domain_id() << " for vehicle '"
               << ctx.bus.vehicle_id() << "' after " << p.discovery_timeout_s << " s\n";
-    return false;
-  }
-  return true;
+  return false;
 }
 
 std::vector<std::string> Station::Impl::missing_vehicle_endpoints() {
@@ -278,8 +300,8 @@ std::vector<std::string> Station::Impl::missing_vehicle_endpoints() {
 }
 
 bool Station::Impl::wait_vehicle_endpoints(std::uint8_t command) {
-  const auto until =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(p.discovery_timeout_s);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto until = t0 + std::chrono::duration<double>(p.discovery_timeout_s);
   std::string last;
   while (!ctx.stop.load()) {
     const auto missing = missing_vehicle_endpoints();
@@ -294,6 +316,12 @@ bool Station::Impl::wait_vehicle_endpoints(std::uint8_t command) {
       std::cerr << "station: " << bus::command_name(command)
                 << " refused: not yet matched: " << line << "\n";
       last = line;
+    }
+    if (rejoin_due(t0)) {
+      std::ostringstream o;
+      o << bus::command_name(command) << ": still missing " << line << " after " << p.rejoin_after_s
+        << " s (station.rejoin_after_s)";
+      throw bus::RejoinBus(o.str());
     }
     if (std::chrono::steady_clock::now() >= until) {
       std::cerr << "station: gave up after " << p.discovery_timeout_s

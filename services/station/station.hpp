@@ -22,8 +22,12 @@ struct StationParams {
   double answer_timeout_s = 20.0;     ///< wall time to wait for the vehicle to answer
   double run_timeout_factor = 3.0;    ///< give up after this x (path length / mean speed) + 60 s
   double discovery_timeout_s = 20.0;  ///< wall time to wait for guidance to appear on the bus
-  double link_timeout_s = 3.0;        ///< wall time without PathStatus: the link counts as lost
-  double link_wait_s = 300.0;         ///< run: wall time to wait for a lost link to come back
+  /// A wait for the vehicle's endpoints still short after this wall time ends the participant
+  /// and joins again as a new one (bus::RejoinBus), at most `rejoins` times; 0: never.
+  double rejoin_after_s = 10.0;
+  int rejoins = 1;
+  double link_timeout_s = 3.0;  ///< wall time without PathStatus: the link counts as lost
+  double link_wait_s = 300.0;   ///< run: wall time to wait for a lost link to come back
   /// run: a completed mission whose max cross-track or navigation error (estimate vs truth, in
   /// simulation) exceeds these is reported "degraded" with the figure (exit 5), not "completed".
   double degraded_cross_track_m = 0.5;

@@ -115,13 +115,19 @@ struct Station::Impl {
   /// `resend_id` (not 0): the same command again, with that id and a fresh issue time.
   std::uint32_t send(std::uint8_t command, const std::string& mission_id,
                      std::uint32_t resend_id = 0);
+  /// Waits (discovery_timeout_s) until guidance's Mission and MissionCommand readers match.
+  /// Throws bus::RejoinBus when rejoin_due().
   bool wait_guidance();
+  /// A wait begun at `since` has lasted station.rejoin_after_s and this run may still join the
+  /// bus again (ServiceContext::rejoins below station.rejoins).
+  bool rejoin_due(std::chrono::steady_clock::time_point since) const;
   /// What of the vehicle this station has not matched or heard yet (empty: all of it): the
   /// MissionCommand readers of guidance and motor_io, guidance's Mission reader and PathStatus,
   /// fusion's NavState, motor_io's TrackOdometry, and the Health of every vehicle service.
   std::vector<std::string> missing_vehicle_endpoints();
   /// Before a command that moves the vehicle: waits (discovery_timeout_s) until nothing is
-  /// missing, printing what is each time that changes ("arm refused: ..."). False on timeout.
+  /// missing, printing what is each time that changes ("arm refused: ..."). False on timeout;
+  /// throws bus::RejoinBus when rejoin_due().
   bool wait_vehicle_endpoints(std::uint8_t command);
   /// Sends a command and waits for guidance to answer it; prints the refusal reason.
   bool command_and_wait(std::uint8_t command, const std::string& mission_id);

@@ -111,8 +111,9 @@ class Fault : public ::testing::Test {
     EXPECT_LT(max_drive(o, t0), kStill) << "a drive command went out while latched";
     EXPECT_GT(o.truth.size(), 100u);
     const long long t_arm = steady_ns();
+    // 40 s: the station's discovery timeout (20 s) after one rejoin (station.rejoin_after_s).
     for (const auto& c : commands)
-      EXPECT_EQ(rig_->station_command({"command", c}, 20s), 0)
+      EXPECT_EQ(rig_->station_command({"command", c}, 40s), 0)
           << "the operator's '" << c << "' failed\n"
           << rig_->logs();
     EXPECT_TRUE(
@@ -422,7 +423,7 @@ TEST_F(Fault, PoisonedSamplesOnEveryTopicAreRejected) {
   rig_->start();
   ASSERT_TRUE(rig_->wait_ready(60s)) << rig_->logs();
   // Upload a mission so guidance holds one (a forged mission must not replace it).
-  ASSERT_EQ(rig_->station_command({"upload", rig_->mission_file()}, 30s), 0) << rig_->logs();
+  ASSERT_EQ(rig_->station_command({"upload", rig_->mission_file()}, 40s), 0) << rig_->logs();
   auto web = rig_->station({"serve", "--port", "0", "--mission", rig_->mission_file()}, "web.log");
   int port = 0;
   ASSERT_TRUE(rig_->wait_for(

@@ -1,7 +1,9 @@
 // tp-station against the simulated stack over Fast DDS (own domain): the pre-upload check
 // refuses an infeasible mission (and --force sends it), and `tp-station monitor` shows the
 // health line and an ETA while a mission runs, then a stale-NavState warning once tp-fusion is
-// killed. Waits poll the monitor's log with wall-clock limits as a safety net.
+// killed; a station that has not reached the vehicle joins the bus again as a new participant
+// (station.rejoin_after_s) once, and then succeeds or gives up. Waits poll the monitor's log with
+// wall-clock limits as a safety net.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -10,6 +12,8 @@
 #include <sstream>
 #include <string>
 #include <thread>
+
+#include <unistd.h>
 
 #include "stack.hpp"
 
@@ -120,4 +124,54 @@ TEST(SystemStation, UploadRefusesInfeasibleAndMonitorWarnsOfStaleNavState) {
   EXPECT_NE(slurp(mon_log).find("fusion=STALE"), std::string::npos) << Stack::tail(mon_log, 30);
   run.terminate();
   monitor.terminate();
+}
+
+namespace {
+
+int count_of(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+// A station that has not reached the vehicle after station.rejoin_after_s leaves the bus and
+// joins again as a new participant, once (station.rejoins): here on a domain with no vehicle, so
+// it gives up after the second participant's discovery timeout with exit 3.
+TEST(SystemStation, CommandJoinsAgainOnceThenGivesUpOnAnEmptyDomain) {
+  const std::string dir = ::testing::TempDir();
+  const std::string log = dir + "/rejoin_empty.log";
+  const int domain = 20 + (getpid() * 11) % 200;
+  Process p(
+      "rejoin_empty",
+      {tp::systest::bin_dir() + "/tp-station", "command", "arm", "--domain", std::to_string(domain),
+       "--profile", tp::systest::source_dir() + "/deploy/dds/trackpilot.xml", "--vehicle-id", "tp1",
+       "--clock", "system", "--set", "station.rejoin_after_s=1", "--set",
+       "station.discovery_timeout_s=2"},
+      log);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto rc = p.wait(60s);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(rc.has_value()) << slurp(log);
+  EXPECT_EQ(*rc, 3) << slurp(log);
+  EXPECT_EQ(count_of(slurp(log), "joining again as a new participant"), 1) << slurp(log);
+  EXPECT_NE(slurp(log).find("(rejoin 1)"), std::string::npos) << slurp(log);
+  EXPECT_NE(slurp(log).find("no guidance on domain"), std::string::npos) << slurp(log);
+  EXPECT_GE(took, 3.0) << "1 s on the first participant, 2 s on the second";
+}
+
+// The second participant reaches the vehicle: with a rejoin due almost at once (0.05 s, before
+// any discovery can finish) upload and arm each join again once and then succeed.
+TEST(SystemStation, UploadAndArmSucceedOnTheParticipantJoinedAgain) {
+  const std::string m = mission_file("lane_change_0p1");
+  Stack s("station_rejoin", m, 1.0);
+  const std::string log = s.dir() + "/station.log";
+  ASSERT_EQ(s.station({"upload", m, "--set", "station.rejoin_after_s=0.05"}, 90s), 0) << slurp(log);
+  EXPECT_EQ(count_of(slurp(log), "joining again as a new participant (rejoin 1)"), 1) << slurp(log);
+  EXPECT_NE(slurp(log).find("loaded ("), std::string::npos) << slurp(log);
+  ASSERT_EQ(s.station({"command", "arm", "--set", "station.rejoin_after_s=0.05"}, 90s), 0)
+      << slurp(log);
+  EXPECT_EQ(count_of(slurp(log), "joining again as a new participant (rejoin 1)"), 1) << slurp(log);
+  EXPECT_NE(slurp(log).find("arm accepted"), std::string::npos) << slurp(log);
 }

@@ -73,6 +73,12 @@ if [ "$quick" -eq 0 ]; then
   "$bin/bench_bus_chain" --secure --out "$out/bench_bus_chain.md"
   step "DDS Security crypto per sample: sign vs encrypt (bench_crypto)"
   "$bin/bench_crypto" --out "$out/bench_crypto.md"
+  if [ "$(id -u)" -eq 0 ]; then
+    step "DDS Security across the tether: discovery and CPU, plain vs secured (bench_security)"
+    "$bin/bench_security" --out "$out/bench_security.md"
+  else
+    echo "results: not root: bench_security (network namespaces) skipped"
+  fi
   step "control-loop jitter, simulation speed, memory, CPU and start-up (system benchmarks)"
   "$bin/bench_loop_jitter" --out "$out/bench_loop_jitter.md"
   "$bin/bench_system" --out "$out/bench_system.md"

@@ -218,6 +218,7 @@ def main():
         "",
         fragment(out, "bench_bus_chain.md", "bench_bus_chain (skipped with --quick)"),
         fragment(out, "bench_crypto.md", "bench_crypto (skipped with --quick)"),
+        fragment(out, "bench_security.md", "bench_security (skipped with --quick or without root)"),
         fragment(out, "bench_loop_jitter.md", "bench_loop_jitter (skipped with --quick)"),
         fragment(out, "bench_system.md", "bench_system (skipped with --quick)"),
     ]

@@ -135,11 +135,15 @@ MotorIoOutput MotorIoStep::step(double now_s, double dt_s) {
       authorised_ = false;  // a normal disarm: completed, aborted, disarmed by the operator
     }
   }
-  // Arming: a fresh operator command that guidance accepted, not used before.
-  if (!authorised_ && arm_cmd_id_ && arm_cmd_id_ != consumed_cmd_id_ && guidance_armed &&
-      phase_ != MissionPhase::Paused && status_accepted_ && status_cmd_id_ == *arm_cmd_id_ &&
-      now_s - arm_issued_s_ <= rules_.command_expiry_s * wall_scale_ && fault_.empty() &&
-      (!fence_.enabled || (has_pose_ && pose_valid_ && fence_.inside(pose_x_, pose_y_)))) {
+  // Arming: a fresh operator command that guidance accepted, not used before, with every peer
+  // matched.
+  const bool arm_fresh = !authorised_ && arm_cmd_id_ && arm_cmd_id_ != consumed_cmd_id_ &&
+                         now_s - arm_issued_s_ <= rules_.command_expiry_s * wall_scale_;
+  if (arm_fresh && !unmatched_.empty()) {
+    why_ = "arming held: not yet matched on the vehicle: " + unmatched_;
+  } else if (arm_fresh && guidance_armed && phase_ != MissionPhase::Paused && status_accepted_ &&
+             status_cmd_id_ == *arm_cmd_id_ && fault_.empty() &&
+             (!fence_.enabled || (has_pose_ && pose_valid_ && fence_.inside(pose_x_, pose_y_)))) {
     authorised_ = true;
     consumed_cmd_id_ = arm_cmd_id_;
     latched_ = false;

@@ -97,6 +97,12 @@ class MotorIoStep {
   /// Drive feedback arrived at `now_s`; `fault` empty when healthy.
   void on_feedback(double now_s, const std::string& fault);
 
+  /// The peers motor_io needs before it arms that have not matched on the bus yet (e.g.
+  /// "TrackSpeedCommand writer (control)"; under DDS Security a match follows the key exchange,
+  /// and samples sent before it are dropped). While not empty no operator command arms; the
+  /// latch reason says so.
+  void set_unmatched(std::string what) { unmatched_ = std::move(what); }
+
   /// Advances to `now_s` by `dt_s` (> 0): the arming rule, the latch, the gate.
   MotorIoOutput step(double now_s, double dt_s);
 
@@ -136,6 +142,7 @@ class MotorIoStep {
   double arm_issued_s_ = 0;
   std::optional<std::uint32_t> consumed_cmd_id_;  ///< the command that armed the last time
   bool authorised_ = false;  ///< armed by operator + guidance since the last disarm or latch
+  std::string unmatched_;    ///< set_unmatched()
   // Pose and feedback.
   bool has_pose_ = false, pose_valid_ = false;
   double pose_x_ = 0, pose_y_ = 0, pose_stamp_s_ = 0;

@@ -164,9 +164,12 @@ Result MissionExecutor::load(const Mission& mission) {
   return {true, reason_};
 }
 
-Result MissionExecutor::command(Command cmd, bool nav_valid) {
+Result MissionExecutor::command(Command cmd, bool nav_valid, const std::string& unmatched) {
   const std::string name = to_string(cmd);
   const auto refuse = [&](const std::string& why) { return Result{false, name + ": " + why}; };
+  if (!unmatched.empty() &&
+      (cmd == Command::Arm || cmd == Command::Start || cmd == Command::Resume))
+    return refuse("not yet matched on the vehicle: " + unmatched);
   const auto no_op = [&] { return Result{true, name + ": already " + to_string(state_)}; };
   const auto go = [&](State s, const std::string& why) {
     set_state(s, why, s == State::Running ? Cause::None : Cause::Operator);

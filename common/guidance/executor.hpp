@@ -103,8 +103,11 @@ class MissionExecutor {
   Result load(const Mission& mission);
 
   /// An operator command. nav_valid: whether the current navigation solution is usable (Start
-  /// and Resume need it).
-  Result command(Command cmd, bool nav_valid);
+  /// and Resume need it). `unmatched`: the vehicle's own peers guidance has not matched yet on
+  /// the bus (e.g. "GuidanceReference reader (control)"; under DDS Security a match comes after
+  /// the key exchange, and samples sent before it are dropped); while not empty Arm, Start and
+  /// Resume are refused, naming them.
+  Result command(Command cmd, bool nav_valid, const std::string& unmatched = "");
 
   /// One step with the latest navigation solution: position [m] and yaw [rad] in the world
   /// frame, whether it is valid, dt_s [s] since the previous step (> 0) and link_age_s [s], the

@@ -197,7 +197,7 @@ class GuidanceNode {
                           c.mission_id().to_string() + "' but '" + loaded->id + "' is loaded");
       } else {
         contact(c, now);
-        const auto r = exec_.command(*cmd, nav_ok(now));
+        const auto r = exec_.command(*cmd, nav_ok(now), unmatched_peers());
         answer(r.accepted, r.accepted ? "" : r.reason);
       }
     }
@@ -257,6 +257,21 @@ class GuidanceNode {
       health_.set(tp::msg::HEALTH_OK, "");
     }
     health_.step(now);
+  }
+
+  /// The vehicle peers a mission needs that guidance has not matched: it arms and starts only
+  /// once fusion's navigation, control's reader of the reference and motor_io's odometry are
+  /// connected (secured: their key exchange done).
+  std::string unmatched_peers() const {
+    std::string m;
+    const auto add = [&](int matched, const char* what) {
+      if (matched >= 1) return;
+      m += (m.empty() ? "" : "; ") + std::string(what);
+    };
+    add(nav_r_->matched(), "NavState writer (fusion)");
+    add(ref_w_->matched(), "GuidanceReference reader (control)");
+    add(odo_r_->matched(), "TrackOdometry writer (motor_io)");
+    return m;
   }
 
   void answer(bool accepted, const std::string& reason) {

@@ -133,6 +133,8 @@ class MotorIoNode {
     // Feedback first, so that a fault in it latches in this step.
     const auto feedback = driver_.read();
     for (const auto& f : feedback) core_.on_feedback(now_s, f.fault);
+    // Armed only once control's track commands can reach us (secured: key exchange done).
+    core_.set_unmatched(cmd_r_->matched() >= 1 ? "" : "TrackSpeedCommand writer (control)");
     const auto out = core_.step(now_s, dt > 0 ? dt : 1.0 / p_.rate_hz);
     driver_.command(out.gate.left_rad_s, out.gate.right_rad_s, out.gate.enable);
     if (out.latched && out.cause != last_cause_) {

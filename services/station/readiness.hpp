@@ -6,6 +6,7 @@
 // tests/unit/station_web.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -36,5 +37,30 @@ std::string join_missing(const std::vector<std::string>& missing);
 /// Arm, start and resume: the commands that may set the vehicle moving, and wait for readiness.
 /// Stop, pause, abort and disarm never wait.
 bool needs_ready_vehicle(std::uint8_t command);
+
+/// When a readiness wait should give up on its participant (station.rejoin_after_s): the
+/// missing list has not changed for `after_s` of wall time. A list that is still shrinking (or
+/// growing: a service restarted) is discovery at work, not a stuck pair.
+class StalledWait {
+ public:
+  using Clock = std::chrono::steady_clock;
+  explicit StalledWait(double after_s, Clock::time_point now) : after_s_(after_s), changed_(now) {}
+  /// This look's missing list; true when it is new (print it).
+  bool saw(const std::string& missing, Clock::time_point now) {
+    if (missing == last_) return false;
+    last_ = missing;
+    changed_ = now;
+    return true;
+  }
+  /// Unchanged for after_s (never when after_s is 0).
+  bool stalled(Clock::time_point now) const {
+    return after_s_ > 0 && now - changed_ >= std::chrono::duration<double>(after_s_);
+  }
+
+ private:
+  double after_s_;
+  Clock::time_point changed_;
+  std::string last_;
+};
 
 }  // namespace tp::station

@@ -24,9 +24,9 @@ void StationParams::declare(tp::params::Registry& r, const std::string& p) {
       .add(p + "discovery_timeout_s", &discovery_timeout_s, "s", 1, 600,
            "wall time to wait for guidance to appear")
       .add(p + "rejoin_after_s", &rejoin_after_s, "s", 0, 600,
-           "a wait for the vehicle's endpoints still short after this wall time leaves the bus "
-           "and joins again as a new participant, which starts discovery (and, secured, the "
-           "handshakes) afresh; 0: never")
+           "a wait for guidance this long, or for the vehicle's endpoints with the missing list "
+           "unchanged this long, leaves the bus and joins again as a new participant, which "
+           "starts discovery (and, secured, the handshakes) afresh; 0: never")
       .add(p + "rejoins", &rejoins, "-", 0, 10,
            "how often one station command or run may join again (station.rejoin_after_s)")
       .add(p + "degraded_cross_track_m", &degraded_cross_track_m, "m", 0.001, 100,
@@ -302,28 +302,30 @@ std::vector<std::string> Station::Impl::missing_vehicle_endpoints() {
 bool Station::Impl::wait_vehicle_endpoints(std::uint8_t command) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto until = t0 + std::chrono::duration<double>(p.discovery_timeout_s);
-  std::string last;
+  StalledWait stall(ctx.rejoins < p.rejoins ? p.rejoin_after_s : 0.0, t0);
+  bool refused = false;
   while (!ctx.stop.load()) {
     const auto missing = missing_vehicle_endpoints();
     if (missing.empty()) {
-      if (!last.empty())
+      if (refused)
         std::cerr << "station: every vehicle endpoint matched; sending "
                   << bus::command_name(command) << "\n";
       return true;
     }
     const std::string line = join_missing(missing);
-    if (line != last) {
+    const auto now = std::chrono::steady_clock::now();
+    if (stall.saw(line, now)) {
       std::cerr << "station: " << bus::command_name(command)
                 << " refused: not yet matched: " << line << "\n";
-      last = line;
+      refused = true;
     }
-    if (rejoin_due(t0)) {
+    if (stall.stalled(now)) {
       std::ostringstream o;
-      o << bus::command_name(command) << ": still missing " << line << " after " << p.rejoin_after_s
-        << " s (station.rejoin_after_s)";
+      o << bus::command_name(command) << ": still missing " << line << ", unchanged for "
+        << p.rejoin_after_s << " s (station.rejoin_after_s)";
       throw bus::RejoinBus(o.str());
     }
-    if (std::chrono::steady_clock::now() >= until) {
+    if (now >= until) {
       std::cerr << "station: gave up after " << p.discovery_timeout_s
                 << " s (station.discovery_timeout_s): still missing " << line << "\n";
       return false;

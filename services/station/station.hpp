@@ -22,8 +22,9 @@ struct StationParams {
   double answer_timeout_s = 20.0;     ///< wall time to wait for the vehicle to answer
   double run_timeout_factor = 3.0;    ///< give up after this x (path length / mean speed) + 60 s
   double discovery_timeout_s = 20.0;  ///< wall time to wait for guidance to appear on the bus
-  /// A wait for the vehicle's endpoints still short after this wall time ends the participant
-  /// and joins again as a new one (bus::RejoinBus), at most `rejoins` times; 0: never.
+  /// A wait for guidance that has lasted this wall time, or a wait for the vehicle's endpoints
+  /// whose missing list has not changed for it, ends the participant and joins again as a new
+  /// one (bus::RejoinBus), at most `rejoins` times; 0: never.
   double rejoin_after_s = 10.0;
   int rejoins = 1;
   double link_timeout_s = 3.0;  ///< wall time without PathStatus: the link counts as lost

@@ -118,8 +118,8 @@ struct Station::Impl {
   /// Waits (discovery_timeout_s) until guidance's Mission and MissionCommand readers match.
   /// Throws bus::RejoinBus when rejoin_due().
   bool wait_guidance();
-  /// A wait begun at `since` has lasted station.rejoin_after_s and this run may still join the
-  /// bus again (ServiceContext::rejoins below station.rejoins).
+  /// A wait begun (or last making progress) at `since` has lasted station.rejoin_after_s and
+  /// this run may still join the bus again (ServiceContext::rejoins below station.rejoins).
   bool rejoin_due(std::chrono::steady_clock::time_point since) const;
   /// What of the vehicle this station has not matched or heard yet (empty: all of it): the
   /// MissionCommand readers of guidance and motor_io, guidance's Mission reader and PathStatus,

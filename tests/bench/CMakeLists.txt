@@ -52,6 +52,19 @@ if(TARGET tp_bus AND TARGET tp_guidance AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/b
     endif()
   endforeach()
 endif()
+# DDS Security across the tether (two network namespaces; root): discovery and CPU, plain vs
+# secured. No smoke test: it needs root and about 5 minutes; deploy/results.sh runs it.
+if(TARGET tp_systest_netns AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_security.cpp)
+  find_package(nlohmann_json REQUIRED)
+  add_executable(bench_security bench_security.cpp)
+  target_compile_definitions(bench_security PRIVATE TP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(bench_security PRIVATE tp_systest_netns tp_cli nlohmann_json::nlohmann_json)
+  foreach(_svc tp-plant tp-motor-io tp-fusion tp-guidance tp-control tp-station tp-keys)
+    if(TARGET ${_svc})
+      add_dependencies(bench_security ${_svc})
+    endif()
+  endforeach()
+endif()
 # Smoke tests (label bench): each system benchmark in a very short mode; they fail when a program
 # fails or prints a figure that is not finite. Not timed: the figures are not checked.
 if(TARGET bench_system)

@@ -78,6 +78,8 @@ class Fault : public ::testing::Test {
     if (!rig_->skip_reason().empty()) GTEST_SKIP() << rig_->skip_reason();
   }
   void TearDown() override {
+    // The station first: stopped, it writes its run files into the rig's folder.
+    run_.reset();
     if (rig_ && !HasFailure() && !rig_->dir().empty()) {
       const std::string d = rig_->dir();
       rig_.reset();

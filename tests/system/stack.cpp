@@ -96,12 +96,17 @@ void Process::kill_now() {
   wait(std::chrono::seconds(2));
 }
 
+int Stack::next_domain() {
+  return 20 + (getpid() * 7 + g_counter.load() * 13) % 200;
+}
+
 Stack::Stack(const std::string& test_name, const std::string& start_mission, double rtf,
              const std::vector<std::string>& extra_sets, bool with_vision,
              const std::string& keystore, std::chrono::milliseconds start_gap)
     : with_vision_(with_vision), keystore_(keystore) {
   // A unique domain per test and process: other DDS traffic may share the machine.
-  domain_ = 20 + (getpid() * 7 + g_counter++ * 13) % 200;
+  domain_ = next_domain();
+  ++g_counter;
   dir_ = std::filesystem::temp_directory_path().string() + "/tp-systest-" + test_name + "-" +
          std::to_string(getpid());
   std::filesystem::create_directories(dir_);

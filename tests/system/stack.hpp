@@ -67,6 +67,8 @@ class Stack {
         const std::string& keystore = "",
         std::chrono::milliseconds start_gap = std::chrono::milliseconds(0));
   int domain() const { return domain_; }
+  /// The domain the next Stack of this process will use (to start a process before it).
+  static int next_domain();
   const std::string& dir() const { return dir_; }
   /// Common options every process gets (domain, profile, configs, vehicle id).
   std::vector<std::string> common_args() const;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -161,17 +162,31 @@ TEST(SystemStation, CommandJoinsAgainOnceThenGivesUpOnAnEmptyDomain) {
   EXPECT_GE(took, 3.0) << "1 s on the first participant, 2 s on the second";
 }
 
-// The second participant reaches the vehicle: with a rejoin due almost at once (0.05 s, before
-// any discovery can finish) upload and arm each join again once and then succeed.
-TEST(SystemStation, UploadAndArmSucceedOnTheParticipantJoinedAgain) {
+// The second participant reaches the vehicle: the station is started on the domain before the
+// vehicle, gives up on its first participant after 1 s, and its second one, joined before the
+// vehicle's services start, finds guidance and uploads.
+TEST(SystemStation, UploadSucceedsOnTheParticipantJoinedAgain) {
   const std::string m = mission_file("lane_change_0p1");
-  Stack s("station_rejoin", m, 1.0);
-  const std::string log = s.dir() + "/station.log";
-  ASSERT_EQ(s.station({"upload", m, "--set", "station.rejoin_after_s=0.05"}, 90s), 0) << slurp(log);
-  EXPECT_EQ(count_of(slurp(log), "joining again as a new participant (rejoin 1)"), 1) << slurp(log);
-  EXPECT_NE(slurp(log).find("loaded ("), std::string::npos) << slurp(log);
-  ASSERT_EQ(s.station({"command", "arm", "--set", "station.rejoin_after_s=0.05"}, 90s), 0)
+  const std::string deploy = tp::systest::source_dir() + "/deploy";
+  const std::string dir = ::testing::TempDir();
+  const std::string log = dir + "/rejoin_upload.log";
+  std::remove(log.c_str());  // an earlier run's: the child truncates it only once started
+  Process st("station",
+             {tp::systest::bin_dir() + "/tp-station", "upload", m, "--domain",
+              std::to_string(Stack::next_domain()), "--profile", deploy + "/dds/trackpilot.xml",
+              "--config", deploy + "/config/vehicle.yaml", "--config", deploy + "/config/sim.yaml",
+              "--vehicle-id", "tp1", "--set", "station.rejoin_after_s=1", "--set",
+              "station.discovery_timeout_s=60"},
+             log);
+  ASSERT_TRUE(eventually([&] { return count_of(slurp(log), "(rejoin 1)") == 1; }, 20s))
       << slurp(log);
-  EXPECT_EQ(count_of(slurp(log), "joining again as a new participant (rejoin 1)"), 1) << slurp(log);
-  EXPECT_NE(slurp(log).find("arm accepted"), std::string::npos) << slurp(log);
+  Stack s("station_rejoin", m, 1.0);
+  const auto rc = st.wait(90s);
+  ASSERT_TRUE(rc.has_value()) << slurp(log);
+  EXPECT_EQ(*rc, 0) << slurp(log);
+  EXPECT_EQ(count_of(slurp(log), "joining again as a new participant"), 1) << slurp(log);
+  EXPECT_NE(slurp(log).find("no guidance (Mission and MissionCommand readers) after 1 s"),
+            std::string::npos)
+      << slurp(log);
+  EXPECT_NE(slurp(log).find("loaded (4 way points)"), std::string::npos) << slurp(log);
 }

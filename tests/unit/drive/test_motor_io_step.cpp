@@ -217,3 +217,21 @@ TEST(MotorIoStep, FenceTreatsNonFiniteAsOutside) {
 }
 
 }  // namespace
+
+// No operator command arms while control's TrackSpeedCommand writer has not matched: the latch
+// says why, and the operator's next arm once it has matched arms.
+TEST(MotorIoStep, NoArmingWhileControlIsUnmatched) {
+  Loop l;
+  l.core.set_unmatched("TrackSpeedCommand writer (control)");
+  l.operator_sends(true, MissionPhase::Armed);
+  auto out = l.run(0.5);
+  EXPECT_FALSE(out.armed);
+  EXPECT_TRUE(out.latched);
+  EXPECT_EQ(out.reason,
+            "arming held: not yet matched on the vehicle: TrackSpeedCommand writer (control)");
+  EXPECT_FALSE(out.gate.enable);
+  l.core.set_unmatched("");
+  out = l.run(0.1);  // the same command, still fresh, arms once the writer has matched
+  EXPECT_TRUE(out.armed);
+  EXPECT_FALSE(out.latched);
+}

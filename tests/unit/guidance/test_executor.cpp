@@ -326,3 +326,25 @@ TEST(Executor, SlipAboveTheLimitForTheWindowFailsAsImmobilised) {
   EXPECT_EQ(ex.state(), State::Failed);
   EXPECT_EQ(ex.cause(), tg::Cause::Immobilised);
 }
+
+// Arm, Start and Resume wait for the vehicle's own peers (fusion, control, motor_io) to have
+// matched on the bus; Pause, Abort and Disarm never do.
+TEST(Executor, ArmStartResumeAreRefusedWhileAVehiclePeerIsUnmatched) {
+  auto ex = make();
+  ASSERT_TRUE(ex.load(line()).accepted);
+  const std::string missing = "GuidanceReference reader (control)";
+  auto r = ex.command(Command::Arm, true, missing);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.reason, "arm: not yet matched on the vehicle: " + missing);
+  EXPECT_EQ(ex.state(), State::Loaded);
+  ASSERT_TRUE(ex.command(Command::Arm, true).accepted);
+  r = ex.command(Command::Start, true, missing);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(ex.state(), State::Armed);
+  ASSERT_TRUE(ex.command(Command::Start, true).accepted);
+  EXPECT_TRUE(ex.command(Command::Pause, true, missing).accepted);
+  EXPECT_FALSE(ex.command(Command::Resume, true, missing).accepted);
+  EXPECT_EQ(ex.state(), State::Paused);
+  EXPECT_TRUE(ex.command(Command::Abort, true, missing).accepted);
+  EXPECT_EQ(ex.state(), State::Aborted);
+}

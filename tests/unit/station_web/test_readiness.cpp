@@ -76,3 +76,24 @@ TEST(Readiness, OnlyMotionCommandsWait) {
 }
 
 }  // namespace
+
+// The rejoin rule: a missing list unchanged for rejoin_after_s is a stalled wait; every change
+// (an endpoint matched, a restarted service's gone) starts the count again; 0 never stalls.
+TEST(Readiness, AWaitStallsOnlyWhenTheMissingListStopsChanging) {
+  using tp::station::StalledWait;
+  const auto t0 = StalledWait::Clock::now();
+  const auto at = [&](double s) {
+    return t0 + std::chrono::duration_cast<StalledWait::Clock::duration>(
+                    std::chrono::duration<double>(s));
+  };
+  StalledWait w(10.0, t0);
+  EXPECT_TRUE(w.saw("Health of control", at(0)));
+  EXPECT_FALSE(w.saw("Health of control", at(5)));  // not new: not printed again
+  EXPECT_FALSE(w.stalled(at(9.9)));
+  EXPECT_TRUE(w.saw("Health of fusion", at(9.9)));  // progress
+  EXPECT_FALSE(w.stalled(at(19.8)));
+  EXPECT_TRUE(w.stalled(at(19.9)));
+  StalledWait never(0.0, t0);
+  never.saw("Health of control", at(0));
+  EXPECT_FALSE(never.stalled(at(1e6)));
+}

@@ -2,8 +2,10 @@
 // Each step: take uploaded missions and operator commands and answer them, take the newest
 // navigation state, check it is fresh, run the executor, publish the reference and path status.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 #include "bus/mission_convert.hpp"
 #include "bus/service.hpp"
@@ -171,6 +173,7 @@ class GuidanceNode {
       }
       if (!reason_.empty()) std::cerr << "guidance: " << reason_ << "\n";
     }
+    if (unmatched_since_ && unmatched_peers().empty()) unmatched_since_.reset();
     for (const auto& c : cmd_r_->take()) {
       // An operator command is judged by its issue time: one older than command_expiry_s (a
       // resume clicked during an outage, delivered when the link returns) is refused, and an
@@ -182,8 +185,9 @@ class GuidanceNode {
         if (fresh) contact(c, now);
         continue;
       }
-      last_command_id_ = c.command_id();
       const auto cmd = to_command(c.command());
+      if (fresh && cmd && hold_for_peers(*cmd)) continue;
+      last_command_id_ = c.command_id();
       const auto* loaded = exec_.mission();
       if (!fresh) {
         answer(false, "command expired or from the future: issued " +
@@ -259,6 +263,27 @@ class GuidanceNode {
     health_.step(now);
   }
 
+  /// A fresh Arm, Start or Resume while a vehicle peer is unmatched is held, not answered, for
+  /// up to kPeerWait_s of wall time: the station sends an unanswered command again each second
+  /// (same id, fresh issue time), and the repeat is answered once the peers have matched. The
+  /// station's view of the vehicle can be complete a moment before guidance's own (under loss,
+  /// each pair matches in its own time). Still unmatched after that, the command is refused,
+  /// naming the peers (MissionExecutor::command).
+  bool hold_for_peers(tp::guidance::Command cmd) {
+    using tp::guidance::Command;
+    if (cmd != Command::Arm && cmd != Command::Start && cmd != Command::Resume) return false;
+    const std::string missing = unmatched_peers();
+    const auto wall = std::chrono::steady_clock::now();
+    if (missing.empty()) return false;
+    if (!unmatched_since_) {
+      unmatched_since_ = wall;
+      std::cerr << "guidance: " << tp::guidance::to_string(cmd)
+                << " held: not yet matched on the vehicle: " << missing << "\n";
+    }
+    return wall - *unmatched_since_ < std::chrono::duration<double>(kPeerWait_s);
+  }
+  static constexpr double kPeerWait_s = 5.0;
+
   /// The vehicle peers a mission needs that guidance has not matched: it arms and starts only
   /// once fusion's navigation, control's reader of the reference and motor_io's odometry are
   /// connected (secured: their key exchange done).
@@ -296,6 +321,7 @@ class GuidanceNode {
   tp::guidance::DriveWatch drive_watch_;
   tp::safety::InputMonitor monitor_;
   tp::safety::InputGate gate_;
+  std::optional<std::chrono::steady_clock::time_point> unmatched_since_;  // hold_for_peers()
   std::uint32_t last_command_id_ = 0;
   bool last_accepted_ = false;
   std::string reason_;

@@ -118,8 +118,8 @@ struct Station::Impl {
   /// Waits (discovery_timeout_s) until guidance's Mission and MissionCommand readers match.
   /// Throws bus::RejoinBus when rejoin_due().
   bool wait_guidance();
-  /// A wait begun (or last making progress) at `since` has lasted station.rejoin_after_s and
-  /// this run may still join the bus again (ServiceContext::rejoins below station.rejoins).
+  /// A wait begun at `since` has lasted station.rejoin_after_s and this run may still join the
+  /// bus again (ServiceContext::rejoins below station.rejoins).
   bool rejoin_due(std::chrono::steady_clock::time_point since) const;
   /// What of the vehicle this station has not matched or heard yet (empty: all of it): the
   /// MissionCommand readers of guidance and motor_io, guidance's Mission reader and PathStatus,
@@ -127,7 +127,7 @@ struct Station::Impl {
   std::vector<std::string> missing_vehicle_endpoints();
   /// Before a command that moves the vehicle: waits (discovery_timeout_s) until nothing is
   /// missing, printing what is each time that changes ("arm refused: ..."). False on timeout;
-  /// throws bus::RejoinBus when rejoin_due().
+  /// throws bus::RejoinBus when the list stops changing (StalledWait) and a rejoin is left.
   bool wait_vehicle_endpoints(std::uint8_t command);
   /// Sends a command and waits for guidance to answer it; prints the refusal reason.
   bool command_and_wait(std::uint8_t command, const std::string& mission_id);

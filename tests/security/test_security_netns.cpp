@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "../system_netns/netns.hpp"
 
@@ -148,8 +150,16 @@ TEST_F(SecuredHosts, DISABLED_EavesdropperOnTheTetherSeesNoMissionWayPointOrPose
   EXPECT_GT(count_of(bytes, "motor_io"), 0u) << "no participant announcement captured";
   // What must not be readable: the mission id (Mission, PathStatus), the way points' coordinates
   // (Mission) and the start pose (PlantTruth, NavState, PoseFix while the vehicle waits on it).
+  // Alone, only doubles with dense mantissas are searched: a short one is also a run of clear
+  // RTPS header bytes (4.5 is 00 00 00 00 00 00 12 40, a signed HEARTBEAT whose sequence numbers
+  // have passed 0x4012 = 16402; found once in 8 captures). Each way point is searched as its
+  // Mission serializes it: x, y and speed, 24 contiguous bytes.
   EXPECT_EQ(count_of(bytes, "lane_change_0p1"), 0u) << "the mission id is readable on the tether";
-  for (double v : {0.7, 1.35, 2.35, 4.5, 5.5})
+  for (double v : {0.7, 1.35, 2.35})
     EXPECT_EQ(count_of(bytes, bytes_of(v)), 0u) << v << " is readable on the tether";
+  for (const auto& w : std::vector<std::array<double, 3>>{
+           {0.7, 1.35, 0.1}, {2.0, 1.35, 0.1}, {4.5, 2.35, 0.1}, {5.5, 2.35, 0.1}})
+    EXPECT_EQ(count_of(bytes, bytes_of(w[0]) + bytes_of(w[1]) + bytes_of(w[2])), 0u)
+        << "way point (" << w[0] << ", " << w[1] << ") is readable on the tether";
   EXPECT_TRUE(net_) << logs();
 }

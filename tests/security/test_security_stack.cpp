@@ -157,6 +157,8 @@ double max_track_speed(tp::bus::Bus& bus, tp::bus::Reader<tp::msg::PlantTruth>& 
 // feedback or a mission command never arrived), so the vehicle was not ready or the station gave
 // up, or once it flew with its heading oscillating (0.16 m). Started 1.5 s apart it passed 11 of
 // 12; the failure was the station, which joins a running bus and meets every participant at once.
+// With the station joining again when its wait stalls (station.rejoin_after_s) 11 of 12 again,
+// no rejoin needed; the failure was a vehicle pair (the tracks never turned: immobilised).
 // Our reading, not proven here: 2.9.1's SecurityManager matches a remote participant's builtin
 // secure endpoints through shared temporary proxy data, so two participants authenticated at
 // once can be crossed (fixed upstream in 2.9.2, "Replaced SecurityManager temporary ProxyDatas

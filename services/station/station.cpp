@@ -261,18 +261,17 @@ std::uint32_t Station::Impl::send(std::uint8_t command, const std::string& missi
   return id;
 }
 
-bool Station::Impl::rejoin_due(std::chrono::steady_clock::time_point since) const {
-  return p.rejoin_after_s > 0 && ctx.rejoins < p.rejoins &&
-         std::chrono::steady_clock::now() - since >=
-             std::chrono::duration<double>(p.rejoin_after_s);
+double Station::Impl::rejoin_after_s() const {
+  return ctx.rejoins < p.rejoins ? p.rejoin_after_s : 0.0;
 }
 
 bool Station::Impl::wait_guidance() {
   const auto t0 = std::chrono::steady_clock::now();
   const auto until = t0 + std::chrono::duration<double>(p.discovery_timeout_s);
+  const StalledWait stall(rejoin_after_s(), t0);  // nothing to progress: stalls after the time
   while (!ctx.stop.load()) {
     if (mission_w->matched() >= 1 && cmd_w->matched() >= 1) return true;
-    if (rejoin_due(t0)) {
+    if (stall.stalled(std::chrono::steady_clock::now())) {
       std::ostringstream o;
       o << "no guidance (Mission and MissionCommand readers) after " << p.rejoin_after_s
         << " s (station.rejoin_after_s)";
@@ -302,7 +301,7 @@ std::vector<std::string> Station::Impl::missing_vehicle_endpoints() {
 bool Station::Impl::wait_vehicle_endpoints(std::uint8_t command) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto until = t0 + std::chrono::duration<double>(p.discovery_timeout_s);
-  StalledWait stall(ctx.rejoins < p.rejoins ? p.rejoin_after_s : 0.0, t0);
+  StalledWait stall(rejoin_after_s(), t0);
   bool refused = false;
   while (!ctx.stop.load()) {
     const auto missing = missing_vehicle_endpoints();

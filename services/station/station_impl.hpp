@@ -116,11 +116,11 @@ struct Station::Impl {
   std::uint32_t send(std::uint8_t command, const std::string& mission_id,
                      std::uint32_t resend_id = 0);
   /// Waits (discovery_timeout_s) until guidance's Mission and MissionCommand readers match.
-  /// Throws bus::RejoinBus when rejoin_due().
+  /// Throws bus::RejoinBus when it has lasted rejoin_after_s() (StalledWait).
   bool wait_guidance();
-  /// A wait begun at `since` has lasted station.rejoin_after_s and this run may still join the
-  /// bus again (ServiceContext::rejoins below station.rejoins).
-  bool rejoin_due(std::chrono::steady_clock::time_point since) const;
+  /// station.rejoin_after_s while this run may still join the bus again (ServiceContext::rejoins
+  /// below station.rejoins), else 0 (never).
+  double rejoin_after_s() const;
   /// What of the vehicle this station has not matched or heard yet (empty: all of it): the
   /// MissionCommand readers of guidance and motor_io, guidance's Mission reader and PathStatus,
   /// fusion's NavState, motor_io's TrackOdometry, and the Health of every vehicle service.
